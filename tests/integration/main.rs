@@ -6,6 +6,7 @@ mod body_motion;
 mod fixtures;
 mod runtime;
 mod runtime_game;
+mod runtime_world;
 mod spin_rates;
 mod synthesis;
 mod synthesis_landing;

@@ -288,7 +288,7 @@ fn invalid_configs_are_rejected() {
                     ..ok.clone()
                 }],
             ),
-            |e| matches!(e, RuntimeError::InvalidArea { .. }),
+            |e| matches!(e, RuntimeError::EmitterBelowGround { .. }),
         ),
         (
             FieldConfig {

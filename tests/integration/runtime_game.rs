@@ -197,7 +197,7 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
     let below = Burst::at_point(Vec3::new(0.0, -1.0, 0.0), 5);
     assert!(matches!(
         f.burst(1, &below),
-        Err(RuntimeError::InvalidArea { .. })
+        Err(RuntimeError::EmitterBelowGround { .. })
     ));
     let nan = Burst::at_point(tree, 5).with_velocity(Vec3::NAN);
     assert!(matches!(

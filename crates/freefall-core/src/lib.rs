@@ -17,6 +17,7 @@
 //! 5. [`synthesis`]: Markov chain + motion graph splice segments into one trajectory.
 //! 6. [`wind`]: 1/f^β turbulence by FFT, log wind profile, wind–object interaction.
 //! 7. [`runtime`]: the many-petal per-frame update that feeds a renderer.
+//! 8. [`world`]: the ground petals land on and the colliders they rest on or slide off.
 //!
 //! Every item has one path: each module re-exports the items of its private submodules
 //! (`freefall_core::synthesis::Synthesizer`, `freefall_core::wind::WindSource`), and
@@ -56,6 +57,7 @@ pub mod synthesis;
 #[cfg(any(test, feature = "test-support"))]
 pub mod test_support;
 pub mod wind;
+pub mod world;
 
 pub use bytemuck;
 pub use glam;

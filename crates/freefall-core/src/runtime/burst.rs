@@ -120,6 +120,7 @@ impl PetalField {
             .get(emitter)
             .ok_or(RuntimeError::UnknownEmitter(emitter))?;
         burst.area.validate(emitter)?;
+        burst.area.check_ground(emitter, &*self.world.ground)?;
         if !burst.velocity.is_finite() {
             return Err(RuntimeError::InvalidParameter {
                 name: "burst.velocity",

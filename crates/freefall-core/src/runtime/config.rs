@@ -78,12 +78,26 @@ pub struct FieldConfig {
     /// over ~0.25 s, so holding a sample for 67 ms costs little accuracy and saves most of
     /// the sampling cost (the dominant cost of a step, see BENCHMARKS.md).
     pub wind_refresh_interval: u32,
+    /// Steepest surface a petal comes to rest on, radians from level, in [0, π/2]: a petal
+    /// that meets a collider where the outward normal is within this angle of up rests
+    /// there (a table, a roof); on a steeper side it is pushed out along the normal and
+    /// keeps falling (it slides off). The ground always holds a petal. Default 0.6 rad
+    /// (34°, tan = 0.68): dry friction on a slope holds while tan(slope) ≤ μ, and μ ≈ 0.7 is
+    /// a design choice for a leaf on wood or tiles (`docs/physics.md#ground-and-colliders`).
+    pub max_rest_slope: f32,
+    /// Pick-up: a resting petal is lifted back into the air when the wind speed at it (its
+    /// own medium's, sampled every `wind_refresh_interval` sub-steps) exceeds this, m/s
+    /// (finite, > 0). `None` (the default) leaves resting petals where they are and costs
+    /// nothing. The threshold compares the dynamic pressure ½ρu² with the petal's weight
+    /// per area, u_t = U·√(2 / C_L) with U its descent speed scale (thesis eq 2.15): about
+    /// 1.4–2 U; see `docs/physics.md#pick-up`.
+    pub pickup_speed: Option<f32>,
 }
 
 impl FieldConfig {
     /// A config with the given seed and emitters and default timings: rest 2 s, fade 1 s,
     /// max flight 120 s, fixed sub-steps of 1/60 s, at most 8 per call, wind refreshed every
-    /// 4th sub-step.
+    /// 4th sub-step; rest on slopes up to 0.6 rad, no pick-up.
     pub fn new(seed: u64, emitters: Vec<EmitterConfig>) -> Self {
         FieldConfig {
             seed,
@@ -96,6 +110,8 @@ impl FieldConfig {
             max_substeps: 8,
             orientation_noise: OrientationNoise::default(),
             wind_refresh_interval: 4,
+            max_rest_slope: 0.6,
+            pickup_speed: None,
         }
     }
 
@@ -210,6 +226,15 @@ impl FieldConfig {
             self.wind_refresh_interval >= 1,
             ">= 1",
         )?;
+        check(
+            "max_rest_slope",
+            self.max_rest_slope,
+            (0.0..=std::f32::consts::FRAC_PI_2).contains(&self.max_rest_slope),
+            "in [0, pi/2] rad",
+        )?;
+        if let Some(speed) = self.pickup_speed {
+            check("pickup_speed", speed, speed > 0.0, "finite and > 0 m/s")?;
+        }
         let noise = &self.orientation_noise;
         check(
             "orientation_noise.max_angle",

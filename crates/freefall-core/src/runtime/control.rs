@@ -53,6 +53,7 @@ impl PetalField {
             .get_mut(emitter)
             .ok_or(RuntimeError::UnknownEmitter(emitter))?;
         area.validate(emitter)?;
+        area.check_ground(emitter, &*self.world.ground)?;
         state.area = area;
         self.config.emitters[emitter].area = area;
         Ok(())
@@ -122,6 +123,7 @@ impl PetalField {
             return Err(RuntimeError::BudgetTooLarge(total));
         }
         let state = EmitterState::new(&config, index, start as u32, &self.library)?;
+        config.area.check_ground(index, &*self.world.ground)?;
         self.emitters
             .try_reserve(1)
             .and_then(|()| self.config.emitters.try_reserve(1))

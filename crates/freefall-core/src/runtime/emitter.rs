@@ -1,10 +1,11 @@
 //! Emitters: where petals appear, how fast, and which petal kinds they are.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::error::RuntimeError;
 use super::motion_library::{MotionLibrary, PetalKindId};
 use super::rng::SpawnRng;
+use crate::world::Ground;
 
 /// The region a new petal's release point is drawn from, uniformly.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,9 +37,6 @@ impl EmitterArea {
                 if min.cmpgt(max).any() {
                     return bad("box min must be <= max on every axis");
                 }
-                if max.y <= 0.0 {
-                    return bad("box must reach above the ground (max.y > 0)");
-                }
             }
             EmitterArea::Disk { center, radius } => {
                 if !(center.is_finite() && radius.is_finite()) {
@@ -47,20 +45,44 @@ impl EmitterArea {
                 if radius < 0.0 {
                     return bad("disk radius must be >= 0");
                 }
-                if center.y <= 0.0 {
-                    return bad("disk must be above the ground (center.y > 0)");
-                }
             }
         }
         Ok(())
     }
 
-    /// A uniform point of the area (for a box, re-drawn into y > 0 by using only the part of
-    /// the box above ground).
-    pub(crate) fn sample(&self, rng: &mut SpawnRng) -> Vec3 {
+    /// Refuses an area whose top is not above `ground` anywhere under it (the ground's
+    /// [`Ground::max_height_over`] the area's footprint: a box's, a disk's bounding square).
+    pub(crate) fn check_ground(
+        &self,
+        emitter: usize,
+        ground: &dyn Ground,
+    ) -> Result<(), RuntimeError> {
+        let (lo, hi, y) = match *self {
+            EmitterArea::Box { min, max } => {
+                (Vec2::new(min.x, min.z), Vec2::new(max.x, max.z), max.y)
+            }
+            EmitterArea::Disk { center, radius } => {
+                let c = Vec2::new(center.x, center.z);
+                (c - Vec2::splat(radius), c + Vec2::splat(radius), center.y)
+            }
+        };
+        let top = ground.max_height_over(lo, hi);
+        if y <= top {
+            return Err(RuntimeError::EmitterBelowGround {
+                emitter,
+                y,
+                ground: top,
+            });
+        }
+        Ok(())
+    }
+
+    /// A uniform point of the area (for a box, only the part above `floor`, the lowest the
+    /// ground goes, is used).
+    pub(crate) fn sample(&self, rng: &mut SpawnRng, floor: f32) -> Vec3 {
         match *self {
             EmitterArea::Box { min, max } => {
-                let lo = Vec3::new(min.x, min.y.max(0.0), min.z);
+                let lo = Vec3::new(min.x, min.y.max(floor), min.z);
                 let u = Vec3::new(rng.unit(), rng.unit(), rng.unit());
                 lo + (max - lo) * u
             }

@@ -133,4 +133,22 @@ pub enum RuntimeError {
         /// The emitter's budget.
         budget: usize,
     },
+    /// An emitter's release area is not above the ground (or a burst's area, or an area or
+    /// ground set later): release points must lie above the surface petals land on.
+    #[error("emitter {emitter}: release area (top at y = {y:?} m) is not above the ground, which rises to {ground:?} m under it")]
+    EmitterBelowGround {
+        /// Index of the emitter.
+        emitter: usize,
+        /// Height of the area's top, metres.
+        y: f32,
+        /// Highest ground under the area, metres.
+        ground: f32,
+    },
+    /// A collider handle that names no collider of this field (removed, or from another
+    /// field).
+    #[error("no collider {0:?} in this field")]
+    UnknownCollider(super::ColliderHandle),
+    /// A collider or ground is not valid.
+    #[error("invalid world geometry: {0}")]
+    World(#[from] crate::world::WorldError),
 }

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 
 use super::burst::Kick;
 use super::config::{FieldConfig, TimeStepping};
+use super::contact::ContactRules;
 use super::emitter::{EmitterArea, EmitterState};
 use super::error::RuntimeError;
 use super::instance::Instance;
@@ -15,7 +16,9 @@ use super::motion_library::{MotionLibrary, PetalKindId};
 use super::rng::SpawnRng;
 use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
 use super::step::{advance_chunk, Chunk, SubStep};
-use crate::wind::{StillAir, WindSource};
+use super::surroundings::Surroundings;
+use crate::wind::{FluidWind, Medium, StillAir, WindSource};
+use crate::world::FlatGround;
 
 /// Petals per parallel task. Large enough that rayon's per-task cost (~1 µs) is small
 /// against the work (~4096 × 10 ns), small enough to balance 1M petals over many cores.
@@ -77,7 +80,8 @@ const SPAWN_PROBE: u32 = 64;
 pub struct PetalField {
     pub(super) config: FieldConfig,
     pub(super) library: Arc<MotionLibrary>,
-    pub(super) wind: Arc<dyn WindSource>,
+    pub(super) wind: FluidWind,
+    pub(super) world: Surroundings,
     pub(super) emitters: Vec<EmitterState>,
     pub(super) time: f64,
     /// Frame time received but not yet simulated ([`TimeStepping::Fixed`]), seconds.
@@ -130,6 +134,7 @@ impl PetalField {
                 return Err(RuntimeError::BudgetTooLarge(total + e.budget as u64));
             }
             emitters.push(EmitterState::new(e, i, total as u32, &motions)?);
+            e.area.check_ground(i, &FlatGround::ZERO)?;
             total += e.budget as u64;
         }
         let n = total as usize;
@@ -147,7 +152,8 @@ impl PetalField {
         Ok(PetalField {
             config,
             library: Arc::new(motions),
-            wind: Arc::new(StillAir),
+            wind: FluidWind::new(StillAir),
+            world: Surroundings::new(),
             emitters,
             time: 0.0,
             pending: 0.0,
@@ -167,26 +173,44 @@ impl PetalField {
 
     /// The same field with `wind` as its wind source.
     pub fn with_wind(mut self, wind: impl WindSource + 'static) -> Self {
-        self.wind = Arc::new(wind);
+        self.wind.set_air(wind);
         self
     }
 
     /// Replaces the wind source (takes effect at the next step; petals keep their drift).
     pub fn set_wind(&mut self, wind: impl WindSource + 'static) {
-        self.wind = Arc::new(wind);
+        self.wind.set_air(wind);
     }
 
     /// Replaces the wind source with a shared one (the same `Arc` a debug view or another
     /// field samples).
     pub fn set_shared_wind(&mut self, wind: Arc<dyn WindSource>) {
-        self.wind = wind;
+        self.wind.set_shared_air(wind);
+    }
+
+    /// The same field with `current` as the water's current: petals of kinds whose
+    /// [`super::PetalKind::medium`] is water are carried by it, not by the air's wind
+    /// (still water by default).
+    pub fn with_current(mut self, current: impl WindSource + 'static) -> Self {
+        self.wind.set_water(current);
+        self
+    }
+
+    /// Replaces the water's current (see [`PetalField::with_current`]).
+    pub fn set_current(&mut self, current: impl WindSource + 'static) {
+        self.wind.set_water(current);
+    }
+
+    /// The water's current the water kinds are carried by.
+    pub fn current(&self) -> &Arc<dyn WindSource> {
+        self.wind.water()
     }
 
     /// The wind source the field samples, e.g. to sample the same wind for other effects
     /// (`field.wind().sample(&positions, field.time(), &mut out)`). Clones of the field share
     /// it.
     pub fn wind(&self) -> &Arc<dyn WindSource> {
-        &self.wind
+        self.wind.air()
     }
 
     /// Changes an emitter's spawn rate (petals per second, finite, ≥ 0).
@@ -288,6 +312,9 @@ impl PetalField {
             self.spawn(h);
             self.apply_kicks(h);
             self.advance(h);
+            if self.config.pickup_speed.is_some() {
+                self.launch_lifted();
+            }
             self.time += h as f64;
             self.substeps += 1;
         }
@@ -393,7 +420,7 @@ impl PetalField {
         self.spawn_counts[i] = count.wrapping_add(1);
         let mut rng = SpawnRng::new(self.config.seed, slot, count);
         let emitter = &self.emitters[e];
-        let release = area.sample(&mut rng);
+        let release = area.sample(&mut rng, self.world.floor);
         let drawn = emitter.pick_kind(rng.unit());
         let kind_id = kind.unwrap_or(drawn);
         let kind = &self.library.kinds()[kind_id];
@@ -451,7 +478,18 @@ impl PetalField {
         let noise = self.config.orientation_noise;
         let step = SubStep {
             library: &self.library,
-            wind: &*self.wind,
+            wind: self.wind.get(Medium::Air),
+            current: (self
+                .library
+                .kinds()
+                .iter()
+                .any(|k| k.medium == Medium::Water))
+            .then(|| self.wind.get(Medium::Water)),
+            contact: ContactRules {
+                world: &self.world,
+                rest_cos: self.config.max_rest_slope.cos(),
+                pickup_speed2: self.config.pickup_speed.map_or(f32::INFINITY, |u| u * u),
+            },
             time: self.time,
             h,
             substep: self.substeps,
@@ -483,6 +521,7 @@ impl PetalField {
                     advance_chunk(&step, chunk)
                 },
             );
+        self.world.changed = false;
     }
 
     /// One record per slot, contiguous, ready to upload as an instance buffer.

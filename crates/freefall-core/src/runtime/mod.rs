@@ -13,15 +13,21 @@
 //! - [`PetalMesh`]: the unit-length cupped sheet each [`Instance`] draws, and
 //!   [`Instance::to_transform`] for engines that want a node transform.
 //!
-//! World frame everywhere: right-handed, y up, the ground at y = 0; SI units (metres,
-//! seconds, m/s, radians).
+//! - The world the petals meet: a [`crate::world::Ground`] ([`PetalField::set_ground`];
+//!   the level y = 0 by default) and [`crate::world::Collider`]s ([`PetalField::add_collider`],
+//!   moved through [`ColliderHandle`]s); wind per medium ([`PetalKind::medium`],
+//!   [`PetalField::set_current`]).
+//!
+//! World frame everywhere: right-handed, y up; SI units (metres, seconds, m/s, radians).
 
 mod burst;
 mod config;
+mod contact;
 mod control;
 mod emitter;
 mod error;
 mod field;
+mod fluid;
 mod instance;
 mod motion_library;
 mod petal_mesh;
@@ -30,6 +36,7 @@ mod rng;
 mod snapshot;
 mod state;
 mod step;
+mod surroundings;
 mod synthesized;
 mod tilt;
 
@@ -43,4 +50,5 @@ pub use instance::{Instance, InstanceTransform};
 pub use motion_library::{MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES};
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex};
 pub use query::{Petal, Phase};
+pub use surroundings::ColliderHandle;
 pub use synthesized::{SynthesizedFalls, LANDING_TRIM};

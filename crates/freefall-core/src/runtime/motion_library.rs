@@ -12,6 +12,7 @@ use glam::{Quat, Vec3};
 
 use super::error::RuntimeError;
 use super::rng::SpawnRng;
+use crate::wind::Medium;
 
 /// One pose sample of a motion table: 32 bytes, one half cache line.
 #[repr(C)]
@@ -56,6 +57,11 @@ pub struct PetalKind {
     pub width: f32,
     /// Linear RGBA tint given to its instances (alpha is the fade).
     pub tint: [f32; 4],
+    /// The fluid it falls in: its petals are carried by that medium's wind (the field's
+    /// wind for air, its current for water). Air unless set with
+    /// [`MotionLibrary::set_medium`]; [`MotionLibrary::add_synthesized`] takes it from the
+    /// preset's fluid.
+    pub medium: Medium,
     pub(crate) first_clip: u32,
     pub(crate) clip_count: u32,
 }
@@ -139,6 +145,7 @@ impl MotionLibrary {
             length,
             width: length,
             tint,
+            medium: Medium::Air,
             first_clip: self.clips.len() as u32,
             clip_count: 0,
         });
@@ -159,6 +166,16 @@ impl MotionLibrary {
             .get_mut(kind)
             .ok_or(RuntimeError::UnknownKind(kind))?;
         k.width = width;
+        Ok(())
+    }
+
+    /// Sets the medium `kind` falls in (see [`PetalKind::medium`]).
+    pub fn set_medium(&mut self, kind: PetalKindId, medium: Medium) -> Result<(), RuntimeError> {
+        let k = self
+            .kinds
+            .get_mut(kind)
+            .ok_or(RuntimeError::UnknownKind(kind))?;
+        k.medium = medium;
         Ok(())
     }
 

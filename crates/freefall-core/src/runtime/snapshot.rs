@@ -21,7 +21,8 @@ impl Clone for PetalField {
         PetalField {
             config: self.config.clone(),
             library: Arc::clone(&self.library),
-            wind: Arc::clone(&self.wind),
+            wind: self.wind.clone(),
+            world: self.world.clone(),
             emitters: self.emitters.clone(),
             time: self.time,
             pending: self.pending,
@@ -42,7 +43,8 @@ impl Clone for PetalField {
     fn clone_from(&mut self, source: &Self) {
         self.config.clone_from(&source.config);
         self.library = Arc::clone(&source.library);
-        self.wind = Arc::clone(&source.wind);
+        self.wind = source.wind.clone();
+        self.world.clone_from(&source.world);
         self.emitters.clone_from(&source.emitters);
         self.time = source.time;
         self.pending = source.pending;

@@ -18,6 +18,10 @@ pub(crate) mod phase {
     pub(crate) const RESTING: u8 = 2;
     /// Fading out (after resting, or after `max_flight_time` in the air).
     pub(crate) const FADING: u8 = 3;
+    /// Picked up by the wind in this sub-step (its hold carries the lift velocity): the
+    /// field turns it into `FALLING` with a kick right after the kernel, so no one outside
+    /// the sub-step sees it.
+    pub(crate) const LIFTED: u8 = 4;
 }
 
 /// Where a petal is in its motion: 16 bytes.

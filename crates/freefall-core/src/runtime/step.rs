@@ -8,6 +8,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::Vec3;
 
+use super::contact::{self, ContactRules};
+use super::fluid;
 use super::instance::Instance;
 use super::motion_library::MotionLibrary;
 use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
@@ -21,6 +23,10 @@ pub(crate) const BATCH: usize = 256;
 pub(crate) struct SubStep<'a> {
     pub(crate) library: &'a MotionLibrary,
     pub(crate) wind: &'a dyn WindSource,
+    /// The water's current, for the petals of water kinds; `None` if the library has none.
+    pub(crate) current: Option<&'a dyn WindSource>,
+    /// Ground, colliders, rest slope and pick-up speed.
+    pub(crate) contact: ContactRules<'a>,
     /// Field time at the start of the sub-step, seconds.
     pub(crate) time: f64,
     /// Sub-step length, seconds (> 0, finite).
@@ -76,13 +82,13 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
 /// at once when its hold is stale (just spawned). Walks the slots of a batch in order
 /// without a division per petal.
 #[derive(Clone, Copy)]
-struct RefreshClock {
+pub(crate) struct RefreshClock {
     phase: u32,
     interval: u32,
 }
 
 impl RefreshClock {
-    fn new(step: &SubStep<'_>, first: usize) -> Self {
+    pub(crate) fn new(step: &SubStep<'_>, first: usize) -> Self {
         let interval = step.wind_refresh;
         RefreshClock {
             phase: ((first as u64 + step.substep) % interval as u64) as u32,
@@ -92,7 +98,7 @@ impl RefreshClock {
 
     /// Whether the current slot is due, then moves to the next slot.
     #[inline]
-    fn tick(&mut self, hold: &WindHold) -> bool {
+    pub(crate) fn tick(&mut self, hold: &WindHold) -> bool {
         let due = self.phase == 0 || hold.is_stale();
         self.phase += 1;
         if self.phase == self.interval {
@@ -111,14 +117,13 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
     // which only advances for a due petal. The dense, in-order reads let the hardware
     // prefetcher stream the instance buffer (a sparse read of every 4th one stalled on it).
     for ((&life, hold), inst) in b.phases.iter().zip(b.holds.iter()).zip(b.instances.iter()) {
-        let take = clock.tick(hold) & (life == phase::FALLING);
+        let take = clock.tick(hold) & contact::wants_wind(step, life);
         positions[due.min(BATCH - 1)] = Vec3::from_array(inst.position);
         due += take as usize;
     }
     let mut wind = [WindSample::default(); BATCH];
     if due > 0 {
-        step.wind
-            .sample(&positions[..due], step.time, &mut wind[..due]);
+        fluid::sample_batch(step, &b, &positions[..due], &mut wind[..due]);
     }
 
     let mut next_wind = 0;
@@ -147,6 +152,13 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
                 fly(step, cursor, placement, life, hold, inst);
             }
             phase::RESTING => {
+                let gust = (refresh_due && step.contact.pickup()).then(|| {
+                    next_wind += 1;
+                    wind[next_wind - 1]
+                });
+                if contact::unsettle(step, gust, cursor, placement, life, hold, inst) {
+                    continue;
+                }
                 placement.timer += step.h;
                 if placement.timer >= step.rest_duration {
                     *life = phase::FADING;
@@ -154,6 +166,7 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
                 }
             }
             phase::FADING => {
+                contact::keep_out(step, inst);
                 placement.timer += step.h;
                 if placement.timer >= step.fade_duration {
                     *life = phase::DEAD;
@@ -226,10 +239,9 @@ fn fly(
     let mut rotation = tilt_quat(hold.tilt) * (yaw * motion_rotation);
 
     placement.timer += h;
-    if position.y <= 0.0 {
-        // Landed: lie flat (rest frame is flat by definition) keeping the petal's yaw.
-        position.y = 0.0;
-        rotation = yaw;
+    if let Some(rest) = contact::land(&step.contact, &mut position, &mut placement.base, yaw) {
+        // Landed: lie along the surface (rest frame is flat by definition), keeping the yaw.
+        rotation = rest;
         *life = phase::RESTING;
         placement.timer = 0.0;
     } else if placement.timer >= step.max_flight_time {

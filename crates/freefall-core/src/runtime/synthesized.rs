@@ -2,6 +2,7 @@
 //! each a different seed, resampled into the library's pose tables.
 
 use crate::synthesis::{Preset, Release, Synthesizer};
+use crate::wind::Medium;
 
 use super::error::RuntimeError;
 use super::motion_library::{MotionLibrary, PetalKindId};
@@ -97,6 +98,7 @@ impl MotionLibrary {
         let synth = synthesizer.clone().with_markov(preset.markov());
         let id = self.add_kind(preset.name, preset.body.length() as f32, tint)?;
         self.set_width(id, preset.body.width() as f32)?;
+        self.set_medium(id, Medium::of(&preset.fluid))?;
         let release = Release::from_height(release_height);
         for k in 0..count {
             let fall = synth.synthesize(&preset.body, &preset.fluid, &release, seed + k as u64)?;

@@ -5,6 +5,8 @@
 //! that steps objects in several fluids picks, per object, the source of the medium its
 //! fluid belongs to ([`Medium::of`]) and samples it for the objects in that medium only.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 
 use super::source::{StillAir, WindSample, WindSource};
@@ -36,42 +38,64 @@ impl Medium {
     }
 }
 
-/// One wind source per medium: the air's wind and the water's current.
+/// One wind source per medium: the air's wind and the water's current. Cloning shares the
+/// sources (they are behind `Arc`s), as a [`crate::runtime::PetalField`] snapshot does.
+#[derive(Clone)]
 pub struct FluidWind {
-    air: Box<dyn WindSource>,
-    water: Box<dyn WindSource>,
+    air: Arc<dyn WindSource>,
+    water: Arc<dyn WindSource>,
 }
 
 impl FluidWind {
     /// `air` blows in air; water is still.
     pub fn new(air: impl WindSource + 'static) -> Self {
         FluidWind {
-            air: Box::new(air),
-            water: Box::new(StillAir),
+            air: Arc::new(air),
+            water: Arc::new(StillAir),
         }
     }
 
     /// Replaces the water's current (e.g. a [`super::UniformWind`] as a steady stream).
     pub fn with_water(mut self, current: impl WindSource + 'static) -> Self {
-        self.water = Box::new(current);
+        self.water = Arc::new(current);
         self
     }
 
     /// Replaces the air's wind.
     pub fn set_air(&mut self, wind: impl WindSource + 'static) {
-        self.air = Box::new(wind);
+        self.air = Arc::new(wind);
+    }
+
+    /// Replaces the air's wind with a shared one.
+    pub fn set_shared_air(&mut self, wind: Arc<dyn WindSource>) {
+        self.air = wind;
+    }
+
+    /// Replaces the water's current with a shared one.
+    pub fn set_shared_water(&mut self, current: Arc<dyn WindSource>) {
+        self.water = current;
+    }
+
+    /// The air's wind, shared.
+    pub fn air(&self) -> &Arc<dyn WindSource> {
+        &self.air
+    }
+
+    /// The water's current, shared.
+    pub fn water(&self) -> &Arc<dyn WindSource> {
+        &self.water
     }
 
     /// Replaces the water's current.
     pub fn set_water(&mut self, current: impl WindSource + 'static) {
-        self.water = Box::new(current);
+        self.water = Arc::new(current);
     }
 
     /// The source that blows in `medium`.
     pub fn get(&self, medium: Medium) -> &dyn WindSource {
         match medium {
-            Medium::Air => self.air.as_ref(),
-            Medium::Water => self.water.as_ref(),
+            Medium::Air => &*self.air,
+            Medium::Water => &*self.water,
         }
     }
 

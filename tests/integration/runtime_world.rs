@@ -1,0 +1,371 @@
+//! The world around the petals (issue 12): landing on a heightfield, resting on and sliding
+//! off colliders, never inside one, pick-up by strong wind, and each fluid's own wind.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use freefall::core::glam::{Quat, Vec2, Vec3};
+use freefall::core::runtime::{
+    Burst, EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField, Phase, RuntimeError,
+};
+use freefall::core::wind::{
+    LocalSource, LocalWind, Medium, RadialBlast, SineGusts, StillAir, UniformWind,
+};
+use freefall::core::world::{Collider, FlatGround, Ground, Heightfield, SlopedGround};
+use freefall_core::test_support::assert_close;
+
+/// Rolling hills: 41 × 41 samples 0.25 m apart over [−5, 5]², heights 0–0.6 m.
+fn hills() -> Heightfield {
+    let n = 41;
+    let heights: Vec<f32> = (0..n * n)
+        .map(|k| {
+            let (x, z) = ((k % n) as f32 * 0.25 - 5.0, (k / n) as f32 * 0.25 - 5.0);
+            0.3 + 0.2 * (1.3 * x).sin() * (0.9 * z).cos() + 0.1 * (0.7 * x + 0.4 * z).cos()
+        })
+        .collect();
+    Heightfield::new(Vec2::new(-5.0, -5.0), 0.25, n, n, &heights).unwrap()
+}
+
+fn disk(y: f32, radius: f32) -> EmitterArea {
+    EmitterArea::Disk {
+        center: Vec3::new(0.0, y, 0.0),
+        radius,
+    }
+}
+
+/// The up axis of a resting petal and its angle to `normal`.
+fn tilt_from(rotation: [f32; 4], normal: Vec3) -> f32 {
+    (Quat::from_array(rotation) * Vec3::Y).angle_between(normal)
+}
+
+/// Every resting petal lies on `ground` (within 1 mm) with its up axis along the normal
+/// (within 0.25°); returns how many were checked.
+fn check_resting_on(field: &PetalField, ground: &dyn Ground) -> usize {
+    let mut checked = 0;
+    for slot in 0..field.capacity() {
+        if field.phase(slot).unwrap() != Phase::Resting {
+            continue;
+        }
+        let i = field.instances()[slot];
+        let xz = Vec2::new(i.position[0], i.position[2]);
+        assert_close!(i.position[1], ground.height(xz), abs = 1e-3);
+        let angle = tilt_from(i.rotation, ground.normal(xz));
+        assert!(angle < 0.25f32.to_radians(), "slot {slot}: {angle} rad");
+        checked += 1;
+    }
+    checked
+}
+
+#[test]
+fn petals_land_on_a_heightfield_and_a_slope_and_lie_along_the_normal() {
+    let grounds: [Arc<dyn Ground>; 2] = [
+        Arc::new(hills()),
+        Arc::new(SlopedGround::rising(Vec3::ZERO, Vec2::new(1.0, 0.5), 0.35).unwrap()),
+    ];
+    for ground in grounds {
+        let mut cfg = FieldConfig::new(5, vec![EmitterConfig::new(disk(3.0, 2.0), 400.0, 2000, 0)]);
+        cfg.rest_duration = 5.0;
+        let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 2))
+            .unwrap()
+            .with_wind(UniformWind {
+                velocity: Vec3::new(0.4, 0.0, 0.2),
+            });
+        field.set_shared_ground(ground.clone()).unwrap();
+        let mut checked = 0;
+        for frame in 0..360 {
+            field.step(1.0 / 60.0).unwrap();
+            if frame % 30 == 29 {
+                checked += check_resting_on(&field, &*ground);
+            }
+        }
+        assert!(checked > 1000, "{checked} resting petals checked");
+        // And nobody is below the surface.
+        for i in field.instances().iter().filter(|i| i.scale > 0.0) {
+            let xz = Vec2::new(i.position[0], i.position[2]);
+            assert!(i.position[1] >= ground.height(xz) - 1e-4);
+        }
+    }
+}
+
+#[test]
+fn emitters_below_the_ground_are_refused() {
+    let cfg = FieldConfig::new(1, vec![EmitterConfig::new(disk(0.5, 3.0), 10.0, 10, 0)]);
+    let field = PetalField::new(cfg, MotionLibrary::demo(4, 1)).unwrap();
+    // The hills reach 0.6 m: a disk at 0.5 m cuts them.
+    let err = field.with_ground(hills()).unwrap_err();
+    assert!(
+        matches!(err, RuntimeError::EmitterBelowGround { emitter: 0, .. }),
+        "{err}"
+    );
+    // Below a flat ground too, and the field keeps its ground after a refusal.
+    let cfg = FieldConfig::new(1, vec![EmitterConfig::new(disk(2.0, 1.0), 10.0, 10, 0)]);
+    let mut field = PetalField::new(cfg, MotionLibrary::demo(4, 1))
+        .unwrap()
+        .with_ground(FlatGround::new(-1.0).unwrap())
+        .unwrap();
+    assert!(field.set_ground(FlatGround::new(2.5).unwrap()).is_err());
+    assert_eq!(field.ground().flat_height(), Some(-1.0));
+    // Below y = 0 is fine over a ground at −1 m, below it is not: areas, bursts, emitters.
+    field.set_area(0, disk(-0.5, 1.0)).unwrap();
+    assert!(matches!(
+        field.set_area(0, disk(-1.5, 1.0)),
+        Err(RuntimeError::EmitterBelowGround { .. })
+    ));
+    assert!(matches!(
+        field.burst(0, &Burst::at_point(Vec3::new(0.0, -2.0, 0.0), 3)),
+        Err(RuntimeError::EmitterBelowGround { .. })
+    ));
+    let low = EmitterConfig::new(disk(-3.0, 1.0), 1.0, 4, 0);
+    assert!(matches!(
+        field.add_emitter(low),
+        Err(RuntimeError::EmitterBelowGround { emitter: 1, .. })
+    ));
+    assert_eq!(field.emitter_count(), 1);
+}
+
+/// A table, a ball, a capsule (a fallen log), a tilted roof and a ball that moves.
+fn furniture() -> [Collider; 5] {
+    [
+        Collider::cuboid(Vec3::new(-1.5, 0.75, 0.0), Vec3::new(0.8, 0.03, 0.5)),
+        Collider::Sphere {
+            center: Vec3::new(2.2, 0.6, 0.6),
+            radius: 0.6,
+        },
+        Collider::Capsule {
+            a: Vec3::new(-1.0, 0.25, -1.6),
+            b: Vec3::new(1.5, 0.25, -1.2),
+            radius: 0.25,
+        },
+        Collider::Cuboid {
+            center: Vec3::new(0.0, 1.4, 1.6),
+            half_extents: Vec3::new(0.9, 0.05, 0.6),
+            rotation: Quat::from_rotation_x(0.3),
+        },
+        moving_ball(0),
+    ]
+}
+
+/// The moving ball at frame `frame`: it rolls to and fro across the pile at about 1 m/s,
+/// clear of the other colliders (overlapping colliders can pinch a petal between them)
+/// and of the ground.
+fn moving_ball(frame: usize) -> Collider {
+    let x = 2.0 * (frame as f32 * 0.009).sin();
+    Collider::Sphere {
+        center: Vec3::new(x, 0.36, -0.4),
+        radius: 0.35,
+    }
+}
+
+fn furnished_storm(budget: usize, seed: u64) -> PetalField {
+    let area = EmitterArea::Box {
+        min: Vec3::new(-2.5, 1.8, -2.2),
+        max: Vec3::new(2.5, 3.0, 2.2),
+    };
+    let mut cfg = FieldConfig::new(
+        seed,
+        vec![EmitterConfig::new(area, budget as f32, budget, 0)],
+    );
+    cfg.rest_duration = 1.5;
+    cfg.fade_duration = 0.5;
+    cfg.pickup_speed = Some(4.0);
+    let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 3))
+        .unwrap()
+        .with_wind(SineGusts {
+            mean: Vec3::new(1.5, 0.0, 0.5),
+            amplitude: 2.0,
+            wavelength: 4.0,
+        });
+    for c in furniture() {
+        field.add_collider(c).unwrap();
+    }
+    field
+}
+
+fn step_storm(field: &mut PetalField, frame: usize) {
+    let (handle, _) = field.colliders()[4];
+    field.set_collider(handle, moving_ball(frame)).unwrap();
+    field.step(1.0 / 60.0).unwrap();
+}
+
+#[test]
+fn no_petal_is_ever_inside_a_collider_and_tops_hold_them() {
+    let mut field = furnished_storm(3000, 11);
+    let shapes = furniture();
+    let (table_top, roof) = (0.78, shapes[3]);
+    let mut on_table = 0;
+    let mut on_roof = 0;
+    let mut pushed_by_ball = 0;
+    let mut max_inside = 0.0f32;
+    for frame in 0..2400 {
+        step_storm(&mut field, frame);
+        let (_, ball) = field.colliders()[4];
+        for (slot, i) in field.instances().iter().enumerate() {
+            if i.scale == 0.0 {
+                continue;
+            }
+            let p = Vec3::from_array(i.position);
+            for (_, c) in field.colliders() {
+                max_inside = max_inside.max(-c.signed_distance(p));
+            }
+            if frame % 60 == 0 && field.phase(slot).unwrap() == Phase::Resting {
+                let up = Quat::from_array(i.rotation) * Vec3::Y;
+                if (p.y - table_top).abs() < 1e-3 && (p.x + 1.5).abs() < 0.8 {
+                    assert!(up.angle_between(Vec3::Y) < 1e-3);
+                    on_table += 1;
+                }
+                if roof.signed_distance(p).abs() < 1e-3 {
+                    // The roof's 17° is within the 34° that holds a petal.
+                    assert!(up.angle_between(Quat::from_rotation_x(0.3) * Vec3::Y) < 1e-3);
+                    on_roof += 1;
+                }
+                if ball.signed_distance(p).abs() < 1e-3 {
+                    pushed_by_ball += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        max_inside <= 0.0,
+        "a petal was {max_inside} m inside a collider"
+    );
+    assert!(
+        on_table > 20 && on_roof > 20,
+        "{on_table} on the table, {on_roof} on the roof"
+    );
+    assert!(
+        pushed_by_ball > 0,
+        "the moving ball never met a resting petal"
+    );
+}
+
+#[test]
+fn the_world_gives_the_same_bits_on_one_and_two_threads() {
+    let run_on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        // 12 000 slots: three rayon chunks.
+        let mut field = furnished_storm(12_000, 3).with_ground(hills()).unwrap();
+        pool.install(|| {
+            for frame in 0..240 {
+                step_storm(&mut field, frame);
+            }
+        });
+        field.instances().to_vec()
+    };
+    let (one, two) = (run_on(1), run_on(2));
+    assert!(one == two, "1 vs 2 threads differ");
+}
+
+#[test]
+fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
+    let threshold = 3.0;
+    let mut cfg = FieldConfig::new(2, vec![EmitterConfig::new(disk(1.0, 3.0), 0.0, 3000, 0)]);
+    cfg.rest_duration = 100.0;
+    cfg.pickup_speed = Some(threshold);
+    cfg.wind_refresh_interval = 1;
+    let blast =
+        Arc::new(RadialBlast::new(Vec3::new(0.0, 0.2, 0.0), 150.0, 0.5, f32::INFINITY).unwrap());
+    let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 4))
+        .unwrap()
+        .with_wind(LocalWind::new(StillAir).with(blast.clone()));
+    field
+        .burst(0, &Burst::in_area(disk(1.0, 3.0), 3000))
+        .unwrap();
+    for _ in 0..180 {
+        field.step(1.0 / 60.0).unwrap();
+    }
+    let resting: HashMap<usize, Vec3> = (0..field.capacity())
+        .filter(|&s| field.phase(s).unwrap() == Phase::Resting)
+        .map(|s| (s, Vec3::from_array(field.instances()[s].position)))
+        .collect();
+    assert!(resting.len() > 2500, "{} resting", resting.len());
+    // Still air: nobody moves.
+    field.step(1.0 / 60.0).unwrap();
+    assert!(resting
+        .keys()
+        .all(|&s| field.phase(s).unwrap() == Phase::Resting));
+    // The blast: lifted exactly where its speed exceeds the threshold (margins of ±5 %
+    // leave out the petals the f32 sums could put either side).
+    blast.trigger(field.time());
+    let t = field.time();
+    field.step(1.0 / 60.0).unwrap();
+    let (mut lifted, mut stayed) = (0, 0);
+    for (&slot, &p) in &resting {
+        let speed = blast.velocity_at(p, t).length();
+        let up = field.phase(slot).unwrap() == Phase::Falling;
+        if speed > 1.05 * threshold {
+            assert!(up, "slot {slot} at {speed} m/s stayed");
+            lifted += 1;
+        } else if speed < 0.95 * threshold {
+            assert!(!up, "slot {slot} at {speed} m/s was lifted");
+            stayed += 1;
+        }
+    }
+    assert!(
+        lifted > 100 && stayed > 100,
+        "{lifted} lifted, {stayed} stayed"
+    );
+    // Lifted petals rise off the ground: the excess speed lifts them along the normal.
+    let mut highest: HashMap<usize, f32> = HashMap::new();
+    for _ in 0..20 {
+        field.step(1.0 / 60.0).unwrap();
+        for &s in resting.keys() {
+            let y = field.instances()[s].position[1];
+            let h = highest.entry(s).or_insert(y);
+            *h = h.max(y);
+        }
+    }
+    let high = highest.values().filter(|&&y| y > 0.05).count();
+    assert!(high > lifted / 2, "{high} of {lifted} rose above 5 cm");
+}
+
+#[test]
+fn a_water_kind_is_carried_by_the_current_not_by_the_air() {
+    let mut motions = MotionLibrary::demo(8, 6);
+    motions.set_medium(1, Medium::Water).unwrap();
+    assert_eq!(motions.kinds()[0].medium, Medium::Air);
+    let emitters = vec![
+        EmitterConfig::new(disk(8.0, 1.0), 0.0, 500, 0),
+        EmitterConfig::new(disk(8.0, 1.0), 0.0, 500, 1),
+    ];
+    let run = |air: Vec3, current: Vec3| {
+        let mut field = PetalField::new(FieldConfig::new(9, emitters.clone()), motions.clone())
+            .unwrap()
+            .with_wind(UniformWind { velocity: air })
+            .with_current(UniformWind { velocity: current });
+        for e in 0..2 {
+            field
+                .burst(e, &Burst::in_area(disk(8.0, 1.0), 500))
+                .unwrap();
+        }
+        for _ in 0..60 {
+            field.step(1.0 / 60.0).unwrap();
+        }
+        field.instances().to_vec()
+    };
+    let still = run(Vec3::ZERO, Vec3::ZERO);
+    let windy = run(Vec3::new(5.0, 0.0, 0.0), Vec3::ZERO);
+    let stream = run(Vec3::ZERO, Vec3::new(0.0, 0.0, 2.0));
+    // The air's wind carries the air kind 5 m in 1 s and leaves the water kind untouched.
+    for s in 0..500 {
+        assert_close!(windy[s].position[0] - still[s].position[0], 5.0, abs = 1e-3);
+    }
+    assert!(
+        windy[500..] == still[500..],
+        "the air's wind moved the water kind"
+    );
+    // The current carries the water kind 2 m and leaves the air kind untouched.
+    assert!(
+        stream[..500] == still[..500],
+        "the current moved the air kind"
+    );
+    for s in 500..1000 {
+        assert_close!(
+            stream[s].position[2] - still[s].position[2],
+            2.0,
+            abs = 1e-3
+        );
+    }
+}
