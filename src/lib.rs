@@ -30,8 +30,9 @@ pub use freefall_db as db;
 pub use freefall_bake as bake;
 
 /// The handful of types a game touches: bodies and fluids, synthesis presets and the
-/// synthesizer, the petal field with its emitters and motion library, wind, the instance
-/// record a renderer uploads, the database, the error types, and glam's `Vec3` / `Quat`.
+/// synthesizer, the petal field with its emitters and motion library, wind, the ground and
+/// colliders, the instance record a renderer uploads, the database, the error types, and
+/// glam's `Vec3` / `Quat`.
 ///
 /// ```
 /// use freefall::prelude::*;
@@ -57,7 +58,7 @@ pub use freefall_bake as bake;
 pub mod prelude {
     pub use freefall_core::body::{Body, BodyError, Fluid, Shape};
     pub use freefall_core::glam::{Quat, Vec3};
-    pub use freefall_core::runtime::{Burst, Phase, Removal};
+    pub use freefall_core::runtime::{Burst, ColliderHandle, Phase, Removal};
     pub use freefall_core::runtime::{
         EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, RuntimeError,
         SynthesizedFalls,
@@ -66,6 +67,7 @@ pub mod prelude {
     pub use freefall_core::wind::{
         StillAir, UniformWind, WindError, WindField, WindFieldConfig, WindSource,
     };
+    pub use freefall_core::world::{Collider, FlatGround, Ground, Heightfield, WorldError};
     pub use freefall_db::{Database, DbError};
 }
 

@@ -17,7 +17,9 @@ use freefall::core::glam::Vec3;
 use freefall::core::runtime::{
     Burst, EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField, Removal,
 };
+use freefall::core::glam::{Quat, Vec2};
 use freefall::core::wind::SineGusts;
+use freefall::core::world::{Collider, Heightfield};
 
 struct Counting;
 
@@ -58,7 +60,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn field() -> PetalField {
+fn field(pickup_speed: Option<f32>) -> PetalField {
     let area = EmitterArea::Box {
         min: Vec3::new(-3.0, 0.5, -3.0),
         max: Vec3::new(3.0, 4.0, 3.0),
@@ -72,6 +74,7 @@ fn field() -> PetalField {
     );
     cfg.rest_duration = 0.3;
     cfg.fade_duration = 0.3;
+    cfg.pickup_speed = pickup_speed;
     PetalField::new(cfg, MotionLibrary::demo(16, 5))
         .unwrap()
         .with_wind(SineGusts {
@@ -79,6 +82,37 @@ fn field() -> PetalField {
             amplitude: 2.0,
             wavelength: 5.0,
         })
+}
+
+/// The field on hills, with four colliders (one moved every frame) and pick-up on.
+fn world_field() -> PetalField {
+    let n = 33;
+    let heights: Vec<f32> = (0..n * n)
+        .map(|k| 0.2 + 0.2 * ((k % n) as f32 * 0.4).sin() * ((k / n) as f32 * 0.3).cos())
+        .collect();
+    let hills = Heightfield::new(Vec2::new(-8.0, -8.0), 0.5, n, n, &heights).unwrap();
+    // Gusts of 4 ± 2 m/s: resting petals are picked up now and then.
+    let mut field = field(Some(4.5)).with_ground(hills).unwrap();
+    for c in [
+        Collider::cuboid(Vec3::new(-1.0, 0.8, 0.0), Vec3::new(0.8, 0.03, 0.5)),
+        Collider::Sphere {
+            center: Vec3::new(1.5, 0.9, 0.5),
+            radius: 0.5,
+        },
+        Collider::Capsule {
+            a: Vec3::new(-1.0, 0.7, -1.6),
+            b: Vec3::new(1.5, 0.7, -1.2),
+            radius: 0.25,
+        },
+        Collider::Cuboid {
+            center: Vec3::new(0.0, 1.4, 1.8),
+            half_extents: Vec3::new(0.9, 0.05, 0.6),
+            rotation: Quat::from_rotation_x(0.3),
+        },
+    ] {
+        field.add_collider(c).unwrap();
+    }
+    field
 }
 
 /// One frame of a game: ragged frame times (including long ones that sub-step and a
@@ -100,37 +134,54 @@ fn game_frame(field: &mut PetalField, frame: usize) {
         field.kill(slot, Removal::Immediate).unwrap();
     }
     field.kill(frame * 7 % 30_000, Removal::Fade).unwrap();
+    if let Some(&(handle, Collider::Sphere { radius, .. })) = field.colliders().get(1) {
+        let center = Vec3::new(1.5 * (frame as f32 * 0.01).cos(), 0.9, 0.5);
+        field
+            .set_collider(handle, Collider::Sphere { center, radius })
+            .unwrap();
+    }
     field.step(dt).unwrap();
     if frame % 100 == 0 {
         field.step(0.0).unwrap();
     }
 }
 
+/// One test for both fields: the count is process-wide, so two tests running at once would
+/// count each other's allocations.
 #[test]
 fn step_allocates_nothing_after_warm_up() {
+    let mut plain = field(None);
+    let mut world = world_field();
+    allocates_nothing(&mut plain, 2_000);
+    // Fewer frames on the hills (the debug build is slow): still thousands of pick-ups,
+    // landings on colliders and collider moves.
+    allocates_nothing(&mut world, 500);
+}
+
+/// Warms `field` up for 300 frames, then counts the allocations of `frames` more.
+fn allocates_nothing(field: &mut PetalField, frames: usize) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .start_handler(|_| COUNTED.with(|c| c.set(true)))
         .build()
         .unwrap();
-    let mut field = field();
     // Called from inside the pool, as a game's frame loop running on a rayon pool would.
     let (during, spawned_before, spawned_after) = pool.install(|| {
         // Warm-up with the same kind of frames: rayon's thread-locals, the first spawns.
         for frame in 0..300 {
-            game_frame(&mut field, frame);
+            game_frame(field, frame);
         }
         let spawned_before = field.spawned();
         let before = ALLOCATIONS.load(Ordering::SeqCst);
-        for frame in 300..2_300 {
-            game_frame(&mut field, frame);
+        for frame in 300..300 + frames {
+            game_frame(field, frame);
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         (after - before, spawned_before, field.spawned())
     });
     assert!(
-        spawned_after > spawned_before + 10_000,
+        spawned_after > spawned_before + 5 * frames as u64,
         "the run must recycle slots"
     );
-    assert_eq!(during, 0, "{during} allocations during 2000 frames");
+    assert_eq!(during, 0, "{during} allocations during {frames} frames");
 }

@@ -40,13 +40,15 @@ const SPAWN_PROBE: u32 = 64;
 /// U ∝ √(g·thickness) by √s, so lengths go as s and times as √s. (Re changes too, which
 /// similarity ignores; keep size jitter modest.)
 ///
-/// Lifecycle: airborne until y ≤ 0, then it lies flat (rest pose with its yaw) for
+/// Lifecycle: airborne until it meets the ground ([`PetalField::set_ground`], y = 0 by
+/// default) or the top of a collider ([`PetalField::add_collider`]), then it lies along the
+/// surface (rest pose with its yaw) for
 /// `rest_duration`, fades over `fade_duration` and the slot is freed; its emitter reuses
 /// free slots round-robin at `spawn_rate`. Free slots render as [`Instance`]s of zero scale
 /// and zero alpha, so [`PetalField::instances`] always has exactly
 /// [`PetalField::capacity`] records.
 ///
-/// Frame and units: world space, right-handed, y up, the ground is the plane y = 0;
+/// Frame and units: world space, right-handed, y up;
 /// metres, seconds, m/s, radians. Field time starts at 0 at creation and at
 /// [`PetalField::reset`].
 ///

@@ -18,7 +18,7 @@ pub enum Phase {
     Free,
     /// Airborne: playing its motion, carried by the wind.
     Falling,
-    /// Landed, lying flat on the ground (y = 0) at full opacity.
+    /// Landed, lying on the ground or on top of a collider at full opacity.
     Resting,
     /// Fading out where it is (after resting, after `max_flight_time` in the air, or when
     /// killed with a fade); the slot is freed when it has faded.
@@ -47,7 +47,7 @@ pub struct Petal {
     pub kind: PetalKindId,
     /// Seconds since it was released (field time).
     pub age: f64,
-    /// World position of its centre, metres (y up; 0 on the ground).
+    /// World position of its centre, metres (y up).
     pub position: Vec3,
 }
 

@@ -109,8 +109,8 @@ impl Heightfield {
         let f = (xz - self.origin) / self.spacing;
         let axis = |f: f32, n: usize| {
             let last = (n - 1) as f32;
-            // `!(f > 0)` also catches NaN: a non-finite position maps to the first sample.
-            if !(f > 0.0) {
+            // A NaN position maps to the first sample.
+            if f.is_nan() || f <= 0.0 {
                 (0, 0.0, true)
             } else if f >= last {
                 (n - 2, 1.0, true)
