@@ -3,6 +3,9 @@
 //!
 //! - `runtime_step`: `PetalField::step(1/60 s)` — motion-table playback, wind displacement,
 //!   eq 5.11 orientation noise, landing/fade/recycling — in a spectral wind field;
+//! - `runtime_step_world`: the same step on rolling hills (a 161 × 161 heightfield), with
+//!   four colliders (table, ball, capsule, tilted roof) and the gust/calm envelope over the
+//!   spectral wind (issue 12);
 //! - `memcpy_instances`: copying the same number of 48-byte `Instance`s (read + write of
 //!   the output buffer: the memory-bandwidth floor), parallel like the others;
 //! - `apw_rk4`: one classic RK4 step per petal of the Andersen–Pesavento–Wang ODE at the same
@@ -25,7 +28,11 @@ use freefall::core::ode::{Apw, PlanarState, PlanarSystem};
 use freefall::core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField,
 };
-use freefall::core::wind::{FieldLayout, Terrain, WindField, WindFieldConfig as WindConfig};
+use freefall::core::glam::Vec2;
+use freefall::core::wind::{
+    FieldLayout, GustConfig, GustEnvelope, Terrain, WindField, WindFieldConfig as WindConfig,
+};
+use freefall::core::world::{Collider, Heightfield};
 use rayon::prelude::*;
 
 const DT: f32 = 1.0 / 60.0;
@@ -63,6 +70,48 @@ fn runtime_field(n: usize, wind: &Arc<WindField>) -> PetalField {
     }
     for _ in 0..10 {
         field.step(DT).unwrap();
+    }
+    field
+}
+
+/// [`runtime_field`] in a furnished world: hills 0–2 m high over the 40 × 40 m box (a
+/// 161 × 161 heightfield, 0.25 m cells), four colliders, gusts and calms over the wind.
+fn runtime_world_field(n: usize, wind: &Arc<WindField>) -> PetalField {
+    let side = 161;
+    let heights: Vec<f32> = (0..side * side)
+        .map(|k| {
+            let (x, z) = ((k % side) as f32 * 0.25, (k / side) as f32 * 0.25);
+            1.0 + 0.6 * (0.31 * x).sin() * (0.23 * z).cos() + 0.4 * (0.17 * (x + z)).sin()
+        })
+        .collect();
+    let hills = Heightfield::new(Vec2::new(-20.0, -20.0), 0.25, side, side, &heights)
+        .expect("valid hills");
+    let gusty = GustEnvelope::new(GustConfig::default())
+        .expect("valid gusts")
+        .over(Arc::clone(wind));
+    let mut field = runtime_field(n, wind).with_ground(hills).expect("emitter above the hills");
+    field.set_wind(gusty);
+    for c in [
+        Collider::cuboid(Vec3::new(-5.0, 3.0, 0.0), Vec3::new(2.0, 0.05, 1.0)),
+        Collider::Sphere {
+            center: Vec3::new(6.0, 3.0, 4.0),
+            radius: 2.0,
+        },
+        Collider::Capsule {
+            a: Vec3::new(-8.0, 2.5, -6.0),
+            b: Vec3::new(4.0, 2.5, -8.0),
+            radius: 0.6,
+        },
+        Collider::Cuboid {
+            center: Vec3::new(0.0, 4.0, 10.0),
+            half_extents: Vec3::new(4.0, 0.1, 3.0),
+            rotation: Quat::from_rotation_x(0.4),
+        },
+    ] {
+        field.add_collider(c).expect("valid collider");
+    }
+    for _ in 0..40 {
+        field.step(0.25).unwrap();
     }
     field
 }
@@ -299,6 +348,15 @@ fn frame(c: &mut Criterion) {
 
         let mut field = runtime_field(n, &wind);
         group.bench_with_input(BenchmarkId::new("runtime_step", n), &n, |b, _| {
+            b.iter(|| {
+                field.step(DT).unwrap();
+                black_box(field.instances().as_ptr());
+            })
+        });
+        drop(field);
+
+        let mut field = runtime_world_field(n, &wind);
+        group.bench_with_input(BenchmarkId::new("runtime_step_world", n), &n, |b, _| {
             b.iter(|| {
                 field.step(DT).unwrap();
                 black_box(field.instances().as_ptr());
