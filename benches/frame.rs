@@ -22,13 +22,13 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use freefall::core::glam::Vec2;
 use freefall::core::glam::{Quat, Vec3};
 use freefall::core::integrate::rk4_step;
 use freefall::core::ode::{Apw, PlanarState, PlanarSystem};
 use freefall::core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField,
 };
-use freefall::core::glam::Vec2;
 use freefall::core::wind::{
     FieldLayout, GustConfig, GustEnvelope, Terrain, WindField, WindFieldConfig as WindConfig,
 };
@@ -84,12 +84,14 @@ fn runtime_world_field(n: usize, wind: &Arc<WindField>) -> PetalField {
             1.0 + 0.6 * (0.31 * x).sin() * (0.23 * z).cos() + 0.4 * (0.17 * (x + z)).sin()
         })
         .collect();
-    let hills = Heightfield::new(Vec2::new(-20.0, -20.0), 0.25, side, side, &heights)
-        .expect("valid hills");
+    let hills =
+        Heightfield::new(Vec2::new(-20.0, -20.0), 0.25, side, side, &heights).expect("valid hills");
     let gusty = GustEnvelope::new(GustConfig::default())
         .expect("valid gusts")
         .over(Arc::clone(wind));
-    let mut field = runtime_field(n, wind).with_ground(hills).expect("emitter above the hills");
+    let mut field = runtime_field(n, wind)
+        .with_ground(hills)
+        .expect("emitter above the hills");
     field.set_wind(gusty);
     for c in [
         Collider::cuboid(Vec3::new(-5.0, 3.0, 0.0), Vec3::new(2.0, 0.05, 1.0)),

@@ -14,10 +14,10 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use freefall::core::glam::Vec3;
+use freefall::core::glam::{Quat, Vec2};
 use freefall::core::runtime::{
     Burst, EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField, Removal,
 };
-use freefall::core::glam::{Quat, Vec2};
 use freefall::core::wind::SineGusts;
 use freefall::core::world::{Collider, Heightfield};
 

@@ -221,6 +221,14 @@ fn no_petal_is_ever_inside_a_collider_and_tops_hold_them() {
                 if ball.signed_distance(p).abs() < 1e-3 {
                     pushed_by_ball += 1;
                 }
+                // Nobody rests on a face steeper than the rest slope (the balls' sides, the
+                // log's flanks, the table's edges): there they slide off.
+                for (_, c) in field.colliders() {
+                    if c.signed_distance(p).abs() < 1e-3 && p.y > 1e-3 {
+                        let cos = field.config().max_rest_slope.cos();
+                        assert!(up.y >= cos - 1e-4, "resting on a steep face: {up}");
+                    }
+                }
             }
         }
     }
@@ -236,6 +244,44 @@ fn no_petal_is_ever_inside_a_collider_and_tops_hold_them() {
         pushed_by_ball > 0,
         "the moving ball never met a resting petal"
     );
+}
+
+#[test]
+fn colliders_are_added_moved_and_removed_through_handles() {
+    let mut field = furnished_storm(100, 1);
+    assert_eq!(field.colliders().len(), 5);
+    assert_eq!(field.ground().flat_height(), Some(0.0));
+    let (table, shape) = field.colliders()[0];
+    let gone = field.remove_collider(table).unwrap();
+    assert_eq!(gone, shape);
+    assert_eq!(field.colliders().len(), 4);
+    assert!(field.colliders().iter().all(|(h, _)| *h != table));
+    assert_eq!(
+        field.remove_collider(table),
+        Err(RuntimeError::UnknownCollider(table))
+    );
+    assert!(matches!(
+        field.set_collider(table, shape),
+        Err(RuntimeError::UnknownCollider(_))
+    ));
+    let bad = Collider::Sphere {
+        center: Vec3::ZERO,
+        radius: -1.0,
+    };
+    assert!(matches!(
+        field.add_collider(bad),
+        Err(RuntimeError::World(_))
+    ));
+    let (ball, before) = field.colliders()[0];
+    assert!(field.set_collider(ball, bad).is_err());
+    assert_eq!(
+        field.colliders()[0],
+        (ball, before),
+        "a refused move changes nothing"
+    );
+    // A new handle is never an old one.
+    let again = field.add_collider(shape).unwrap();
+    assert_ne!(again, table);
 }
 
 #[test]
