@@ -120,9 +120,12 @@ impl Collider {
     /// outward normal there; `None` outside.
     pub fn contact(&self, p: Vec3) -> Option<Contact> {
         match *self {
-            Collider::Sphere { center, radius } => ball_contact(center, radius, p),
+            Collider::Sphere { center, radius } => ball_contact(center, radius, p, Vec3::Y),
             Collider::Capsule { a, b, radius } => {
-                ball_contact(closest_on_segment(a, b, p), radius, p)
+                // A point on the axis leaves across it: upwards as far as the axis allows.
+                let axis = (b - a).normalize_or_zero();
+                let across = (Vec3::Y - axis * axis.y).normalize_or(Vec3::X);
+                ball_contact(closest_on_segment(a, b, p), radius, p, across)
             }
             Collider::Cuboid {
                 center,
@@ -182,16 +185,16 @@ fn closest_on_segment(a: Vec3, b: Vec3, p: Vec3) -> Vec3 {
 }
 
 /// Contact with the ball of `radius` about `center`; a point at the very centre leaves
-/// upwards.
+/// along `fallback` (a unit vector).
 #[inline]
-fn ball_contact(center: Vec3, radius: f32, p: Vec3) -> Option<Contact> {
+fn ball_contact(center: Vec3, radius: f32, p: Vec3, fallback: Vec3) -> Option<Contact> {
     let d = p - center;
     let len2 = d.length_squared();
     if len2 > radius * radius {
         return None;
     }
     let len = len2.sqrt();
-    let normal = if len > 0.0 { d / len } else { Vec3::Y };
+    let normal = if len > 0.0 { d / len } else { fallback };
     Some(Contact {
         point: center + normal * radius,
         normal,
@@ -251,6 +254,18 @@ mod tests {
             }
             assert!(inside > 50, "{shape:?}: {inside}");
         }
+    }
+
+    #[test]
+    fn a_point_on_a_capsule_axis_leaves_across_it() {
+        let log = Collider::Capsule {
+            a: Vec3::new(-1.0, 1.0, 0.0),
+            b: Vec3::new(1.0, 1.5, 0.5),
+            radius: 0.3,
+        };
+        let hit = log.contact(Vec3::new(0.0, 1.25, 0.25)).unwrap();
+        assert_close!(log.signed_distance(hit.point), 0.0, abs = 1e-6);
+        assert!(hit.normal.y > 0.9);
     }
 
     #[test]
