@@ -4,6 +4,8 @@
 //! petal only (same result on any thread count). Physics notes:
 //! `docs/physics.md#ground-and-colliders` and `docs/physics.md#pick-up`.
 
+use std::sync::atomic::Ordering;
+
 use glam::{Quat, Vec2, Vec3};
 
 use super::instance::Instance;
@@ -120,6 +122,7 @@ pub(crate) fn unsettle(
             };
             relaunch(step, cursor, placement, life, inst);
             *life = phase::LIFTED;
+            rules.world.lifted.fetch_add(1, Ordering::Relaxed);
             return true;
         }
     }

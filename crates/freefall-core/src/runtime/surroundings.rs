@@ -1,6 +1,7 @@
 //! What a [`PetalField`]'s petals meet: its ground and its colliders, and the methods a
 //! game sets them with. The per-petal contact rules live in `contact.rs`.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use super::burst::Kick;
@@ -15,7 +16,6 @@ use crate::world::{Collider, FlatGround, Ground};
 pub struct ColliderHandle(u64);
 
 /// The ground and colliders of a field, with what the kernel reads of them every sub-step.
-#[derive(Clone)]
 pub(crate) struct Surroundings {
     pub(crate) ground: Arc<dyn Ground>,
     /// `ground.max_height()`: petals above it cannot touch the ground.
@@ -29,6 +29,24 @@ pub(crate) struct Surroundings {
     /// The ground or a collider changed since the last sub-step: resting and fading petals
     /// are checked against them once.
     pub(crate) changed: bool,
+    /// Petals the kernel lifted in the current sub-step (so the field looks for them only
+    /// when there are some).
+    pub(crate) lifted: AtomicU64,
+}
+
+impl Clone for Surroundings {
+    fn clone(&self) -> Self {
+        Surroundings {
+            ground: Arc::clone(&self.ground),
+            top: self.top,
+            floor: self.floor,
+            flat: self.flat,
+            colliders: self.colliders.clone(),
+            next: self.next,
+            changed: self.changed,
+            lifted: AtomicU64::new(self.lifted.load(Ordering::Relaxed)),
+        }
+    }
 }
 
 impl Surroundings {
@@ -42,6 +60,7 @@ impl Surroundings {
             colliders: Vec::new(),
             next: 0,
             changed: false,
+            lifted: AtomicU64::new(0),
         }
     }
 
@@ -149,8 +168,13 @@ impl PetalField {
     /// ([`super::Burst::with_velocity`]), and samples the wind afresh. In slot order, so the
     /// same on any thread count.
     pub(super) fn launch_lifted(&mut self) {
+        let mut left = self.world.lifted.swap(0, Ordering::Relaxed);
         let mut from = 0;
-        while let Some(k) = self.phases[from..].iter().position(|&p| p == phase::LIFTED) {
+        while left > 0 {
+            let Some(k) = self.phases[from..].iter().position(|&p| p == phase::LIFTED) else {
+                break;
+            };
+            left -= 1;
             let i = from + k;
             from = i + 1;
             self.phases[i] = phase::FALLING;
