@@ -79,6 +79,9 @@ pub(crate) fn land(
             }
         }
     }
+    if position.y > world.colliders_top {
+        return rest;
+    }
     for (_, collider) in &world.colliders {
         if let Some(hit) = collider.contact(*position) {
             let out = hit.point + hit.normal * SKIN;

@@ -25,6 +25,9 @@ pub(crate) struct Surroundings {
     /// `ground.flat_height()`: the cheap path for a level ground.
     pub(crate) flat: Option<f32>,
     pub(crate) colliders: Vec<(ColliderHandle, Collider)>,
+    /// The highest point of any collider's bounding sphere (−∞ without colliders): petals
+    /// above it skip the collider tests.
+    pub(crate) colliders_top: f32,
     next: u64,
     /// The ground or a collider changed since the last sub-step: resting and fading petals
     /// are checked against them once.
@@ -42,6 +45,7 @@ impl Clone for Surroundings {
             floor: self.floor,
             flat: self.flat,
             colliders: self.colliders.clone(),
+            colliders_top: self.colliders_top,
             next: self.next,
             changed: self.changed,
             lifted: AtomicU64::new(self.lifted.load(Ordering::Relaxed)),
@@ -58,6 +62,7 @@ impl Surroundings {
             floor: 0.0,
             flat: Some(0.0),
             colliders: Vec::new(),
+            colliders_top: f32::NEG_INFINITY,
             next: 0,
             changed: false,
             lifted: AtomicU64::new(0),
@@ -70,6 +75,19 @@ impl Surroundings {
         self.flat = ground.flat_height();
         self.ground = ground;
         self.changed = true;
+    }
+
+    /// Marks the colliders changed and recomputes their common top.
+    fn colliders_changed(&mut self) {
+        self.changed = true;
+        self.colliders_top = self
+            .colliders
+            .iter()
+            .map(|(_, c)| {
+                let (centre, radius) = c.bounding_sphere();
+                centre.y + radius
+            })
+            .fold(f32::NEG_INFINITY, f32::max);
     }
 
     fn index(&self, handle: ColliderHandle) -> Result<usize, RuntimeError> {
@@ -129,7 +147,7 @@ impl PetalField {
         let handle = ColliderHandle(self.world.next);
         self.world.next += 1;
         self.world.colliders.push((handle, collider));
-        self.world.changed = true;
+        self.world.colliders_changed();
         Ok(handle)
     }
 
@@ -148,7 +166,7 @@ impl PetalField {
         let i = self.world.index(handle)?;
         collider.validate()?;
         self.world.colliders[i].1 = collider;
-        self.world.changed = true;
+        self.world.colliders_changed();
         Ok(())
     }
 
@@ -158,8 +176,9 @@ impl PetalField {
     /// [`RuntimeError::UnknownCollider`].
     pub fn remove_collider(&mut self, handle: ColliderHandle) -> Result<Collider, RuntimeError> {
         let i = self.world.index(handle)?;
-        self.world.changed = true;
-        Ok(self.world.colliders.remove(i).1)
+        let removed = self.world.colliders.remove(i).1;
+        self.world.colliders_changed();
+        Ok(removed)
     }
 
     /// Turns the petals the kernel lifted in the last sub-step into thrown ones: each is
