@@ -148,6 +148,7 @@ mod tests {
         assert_eq!(lib.kinds()[id].motion_count(), 4);
         assert_eq!(lib.kinds()[id].length, preset.body.length() as f32);
         assert_eq!(lib.kinds()[id].width, preset.body.width() as f32);
+        assert_eq!(lib.kinds()[id].medium, Medium::Air);
         for clip in &lib.clips {
             // The synthesized fall goes from 3 m to the ground; trimming the last 0.25 s
             // leaves most of the 3 m drop (a petal descends ~1 m/s: at most ~0.3 m lost,
@@ -156,6 +157,16 @@ mod tests {
             assert!(drop > 2.0 && drop <= 3.0 + 1e-3, "drop {drop}");
         }
         assert!(lib.validate().is_ok());
+        // The coin preset falls in water: its kind is carried by the current, not the air.
+        let short = SynthesizedFalls {
+            count: 1,
+            release_height: 0.5,
+            ..falls
+        };
+        let coin = lib
+            .add_synthesized(&synth, &Preset::coin(), &short)
+            .unwrap();
+        assert_eq!(lib.kinds()[coin].medium, Medium::Water);
     }
 
     /// A petal that outlives its clip loops it: across every seam the position moves on
