@@ -10,6 +10,8 @@
 //! - [`PetalField`]: `new`, `step(dt)`, `instances()`; per-petal control ([`Burst`],
 //!   [`PetalField::kill`], emitter setters), queries ([`Phase`], [`Petal`], nearest airborne
 //!   petal) and snapshots (`Clone`).
+//! - [`GpuTables`] ([`PetalField::gpu_tables`]) and [`SubStepClock`]: the tables, configuration
+//!   and frame-time slicing as plain data for a GPU backend (the viewer's compute update).
 //! - [`PetalMesh`]: the unit-length cupped sheet each [`Instance`] draws, and
 //!   [`Instance::to_transform`] for engines that want a node transform.
 //!
@@ -22,6 +24,7 @@ mod control;
 mod emitter;
 mod error;
 mod field;
+mod gpu_tables;
 mod instance;
 mod motion_library;
 mod petal_mesh;
@@ -39,6 +42,10 @@ pub use control::Removal;
 pub use emitter::{EmitterArea, EmitterConfig};
 pub use error::RuntimeError;
 pub use field::{PetalField, MAX_TOTAL_BUDGET};
+pub use gpu_tables::{
+    GpuClip, GpuEmitter, GpuFieldParams, GpuKind, GpuMixEntry, GpuPose, GpuTables, SubStepClock,
+    SubSteps, GPU_AREA_BOX, GPU_AREA_DISK, SPAWN_PROBE,
+};
 pub use instance::{Instance, InstanceTransform};
 pub use motion_library::{MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES};
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex};

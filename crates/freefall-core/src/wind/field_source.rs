@@ -12,6 +12,10 @@ impl WindSource for WindField {
     fn sample(&self, positions: &[Vec3], time: f64, out: &mut [WindSample]) {
         self.sample_batch_fast(positions, time, out);
     }
+
+    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
+        Some(self.to_gpu())
+    }
 }
 
 #[cfg(test)]

@@ -11,7 +11,8 @@
 //!   interpolation).
 //! - [`WindSource`], [`WindSample`]: the boundary the runtime samples every frame, with
 //!   [`StillAir`], [`UniformWind`], [`SineGusts`] and [`WindField`] (its f32 fast path) as
-//!   implementations. Nothing here depends on the runtime.
+//!   implementations. Nothing here depends on the runtime. [`GpuWind`]: a source as plain
+//!   data for a GPU sampler ([`WindSource::gpu_wind`]).
 //! - Directable wind: [`GustEnvelope`] / [`Gusty`] (calm and gust spells over any source,
 //!   deterministic by seed), [`LocalWind`] with the [`LocalSource`]s [`RadialBlast`],
 //!   [`DustDevil`] and [`MovingWake`] (movable every frame), and [`FluidWind`] (one source
@@ -47,6 +48,7 @@ mod divergence;
 mod error;
 mod field;
 mod field_source;
+mod gpu_wind;
 mod grid;
 mod gust;
 mod intensity;
@@ -65,6 +67,7 @@ mod psd_fit;
 pub use divergence::project_divergence_free;
 pub use error::WindError;
 pub use field::{FieldLayout, SeriesConfig, WindField, WindFieldConfig, WindSeries};
+pub use gpu_wind::{gpu_wind_kind, GpuWind, GpuWindParams};
 pub use grid::GridShape;
 pub use gust::{GustConfig, GustEnvelope, GustState, GustStrength, Gusty};
 pub use interaction::{

@@ -26,6 +26,12 @@ pub trait WindSource: Send + Sync {
     /// Writes the wind at each of `positions` (metres, world frame) at field time `time`
     /// (seconds) into `out`. `out.len() == positions.len()` always.
     fn sample(&self, positions: &[Vec3], time: f64, out: &mut [WindSample]);
+
+    /// This source as plain data for a GPU sampler, or `None` when no shader reproduces it
+    /// (the default). A GPU update must refuse a source without one rather than ignore it.
+    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
+        None
+    }
 }
 
 /// No wind at all.
@@ -35,6 +41,10 @@ pub struct StillAir;
 impl WindSource for StillAir {
     fn sample(&self, _positions: &[Vec3], _time: f64, out: &mut [WindSample]) {
         out.fill(WindSample::default());
+    }
+
+    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
+        Some(self.to_gpu())
     }
 }
 
@@ -51,6 +61,10 @@ impl WindSource for UniformWind {
             velocity: self.velocity,
             gust: Vec3::ZERO,
         });
+    }
+
+    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
+        Some(self.to_gpu())
     }
 }
 
@@ -95,5 +109,9 @@ impl WindSource for SineGusts {
 impl<W: WindSource + ?Sized> WindSource for std::sync::Arc<W> {
     fn sample(&self, positions: &[Vec3], time: f64, out: &mut [WindSample]) {
         (**self).sample(positions, time, out)
+    }
+
+    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
+        (**self).gpu_wind()
     }
 }
