@@ -49,6 +49,7 @@ pub mod cli;
 pub mod error;
 pub mod gpu;
 pub mod gpu_timer;
+pub mod gpu_update;
 pub mod headless;
 pub mod overlays;
 pub mod panel;

@@ -4,4 +4,5 @@
 
 mod binary;
 mod common;
+mod gpu_update;
 mod headless_render;
