@@ -4,7 +4,7 @@ use crate::camera::OrbitCamera;
 use crate::error::ViewerError;
 use crate::headless::HeadlessOptions;
 use crate::settings::{
-    FluidKind, ObjectSettings, ShapeKind, ViewerSettings, MAX_PETALS, MAX_TRAILS,
+    FluidKind, ObjectSettings, ShapeKind, UpdatePath, ViewerSettings, MAX_PETALS, MAX_TRAILS,
 };
 use crate::viewer::ViewerOptions;
 use crate::windowed::{PresentChoice, WindowOptions};
@@ -92,6 +92,11 @@ pub struct Cli {
     /// Start with an empty sky instead of one already full of petals.
     #[arg(long)]
     pub no_prewarm: bool,
+    /// Where the petals are advanced: `cpu` (the runtime's step, instances uploaded every
+    /// frame) or `gpu` (a compute pass writing the instance buffer; no trails, no live
+    /// count). Default: `cpu` on a software adapter such as lavapipe, `gpu` on a real GPU.
+    #[arg(long, value_parser = ["cpu", "gpu"])]
+    pub update: Option<String>,
     /// Start paused.
     #[arg(long)]
     pub paused: bool,
@@ -301,6 +306,10 @@ impl Cli {
         s.scene.trails = self.trails;
         s.scene.size_exaggeration = self.size_exaggeration as f32;
         s.scene.prewarm = !self.no_prewarm;
+        s.scene.update = self.update.as_deref().map(|u| match u {
+            "gpu" => UpdatePath::Gpu,
+            _ => UpdatePath::Cpu,
+        });
         s.scene.paused = self.paused;
         s.show_panel = !self.hide_panel;
         Ok(s)

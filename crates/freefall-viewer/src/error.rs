@@ -76,6 +76,9 @@ pub enum ViewerError {
     /// The wind settings do not describe a wind field (e.g. z0 above the 10 m reference).
     #[error("wind field: {0}")]
     Wind(#[from] freefall_core::wind::WindError),
+    /// The GPU update cannot run this scene (or this device is too small for it).
+    #[error("GPU update: {0}")]
+    GpuUpdate(#[from] crate::gpu_update::GpuUpdateError),
     /// The synthesizer could not make the object's falls.
     #[error("synthesis: {0}")]
     Synthesis(freefall_core::synthesis::SynthesisError),

@@ -128,9 +128,19 @@ impl Gpu {
         format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type)
     }
 
+    /// True on a software adapter (`DeviceType::Cpu`, e.g. lavapipe): the viewer then draws
+    /// without MSAA and updates the petals on the CPU by default.
+    pub fn is_cpu_adapter(&self) -> bool {
+        self.adapter.get_info().device_type == wgpu::DeviceType::Cpu
+    }
+
     /// The largest of 4 and 1 samples that the adapter supports (with resolve) for both the
-    /// colour format and the depth format.
+    /// colour format and the depth format; 1 on a CPU adapter, where 4× MSAA quadruples
+    /// the cost of every full-screen pass (about half of a lavapipe frame).
     pub fn msaa_samples(&self, color: wgpu::TextureFormat, depth: wgpu::TextureFormat) -> u32 {
+        if self.is_cpu_adapter() {
+            return 1;
+        }
         let c = self.adapter.get_texture_format_features(color);
         let d = self.adapter.get_texture_format_features(depth);
         let resolvable = c

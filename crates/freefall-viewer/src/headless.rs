@@ -47,8 +47,14 @@ pub struct HeadlessReport {
     pub msaa: u32,
     /// Mean wall-clock milliseconds per benchmarked frame (update, upload, render, wait).
     pub ms_per_frame: Option<f64>,
-    /// Mean CPU update milliseconds of the benchmarked frames.
+    /// Mean CPU update milliseconds of the benchmarked frames (on the GPU path: recording
+    /// and submitting the compute passes).
     pub cpu_update_ms: Option<f64>,
+    /// Mean GPU milliseconds of the compute update of the benchmarked frames (timestamp
+    /// queries), on the GPU update path.
+    pub gpu_update_ms: Option<f64>,
+    /// Which path advanced the petals.
+    pub update: crate::settings::UpdatePath,
     /// Petals drawn in the last frame.
     pub petals_drawn: usize,
     /// GPU time of a recent frame from timestamp queries, ms, where the adapter has them.
@@ -133,7 +139,8 @@ pub fn run(
             e.to_string().lines().next().unwrap_or("unknown error")
         )));
     }
-    let (image, msaa, petals_drawn, gpu_ms, ms_per_frame, cpu_update_ms) = result?;
+    let (image, msaa, petals_drawn, gpu_ms, ms_per_frame, cpu_update_ms, gpu_update_ms, update) =
+        result?;
     if let Some(path) = &options.screenshot {
         save_png(&image, path)?;
     }
@@ -143,6 +150,8 @@ pub fn run(
         msaa,
         ms_per_frame,
         cpu_update_ms,
+        gpu_update_ms,
+        update,
         petals_drawn,
         gpu_ms,
     })
@@ -166,7 +175,8 @@ pub fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), 
     })
 }
 
-/// What [`render_frames`] measured: image, MSAA, petals drawn, GPU ms, ms per frame, CPU ms.
+/// What [`render_frames`] measured: image, MSAA, petals drawn, GPU ms, ms per frame, CPU ms,
+/// GPU update ms, update path.
 type Rendered = (
     image::RgbaImage,
     u32,
@@ -174,6 +184,8 @@ type Rendered = (
     Option<f32>,
     Option<f64>,
     Option<f64>,
+    Option<f64>,
+    crate::settings::UpdatePath,
 );
 
 /// The frames of a headless run and the readback of the last one.
@@ -214,12 +226,13 @@ fn render_frames(
     for _ in 0..options.frames {
         render(&mut viewer, &mut frame);
     }
-    let (mut ms_per_frame, mut cpu_update_ms) = (None, None);
+    let (mut ms_per_frame, mut cpu_update_ms, mut gpu_update_ms) = (None, None, None);
     if let Some(n) = options.bench_frames.filter(|&n| n > 0) {
         wait(gpu)?;
         let start = Instant::now();
         let mut last = start;
         let mut cpu = 0.0;
+        let (mut update_ms, mut timed) = (0.0, 0u32);
         for _ in 0..n {
             let t = Instant::now();
             viewer.advance_with_clock(FRAME_DT, (t - last).as_secs_f32());
@@ -228,9 +241,14 @@ fn render_frames(
             let _ = viewer.render(gpu, &view, (w, h), raw_input((w, h), frame), 1.0);
             frame += 1;
             wait(gpu)?;
+            if let Some(ms) = viewer.storm().last_gpu_update_ms() {
+                update_ms += ms;
+                timed += 1;
+            }
         }
         ms_per_frame = Some(start.elapsed().as_secs_f64() * 1000.0 / f64::from(n));
         cpu_update_ms = Some(cpu * 1000.0 / f64::from(n));
+        gpu_update_ms = (timed > 0).then(|| update_ms / f64::from(timed));
     }
     let image = read_back(gpu, &texture, (w, h))?;
     Ok((
@@ -240,6 +258,8 @@ fn render_frames(
         viewer.stats().gpu_ms,
         ms_per_frame,
         cpu_update_ms,
+        gpu_update_ms,
+        viewer.storm().update_path(),
     ))
 }
 

@@ -13,7 +13,7 @@ fn run(cli: &Cli) -> Result<(), ViewerError> {
         let report = headless::run(settings, &options)?;
         if let Some(ms) = report.ms_per_frame {
             println!(
-                "{} petals, {}x{}, MSAA {}x, {}: {:.2} ms/frame ({:.1} fps), CPU update {:.2} ms, GPU {}",
+                "{} petals, {}x{}, MSAA {}x, {}: {:.2} ms/frame ({:.1} fps), {:?} update, CPU update {:.2} ms, GPU update {}, GPU {}",
                 report.petals_drawn,
                 options.size.0,
                 options.size.1,
@@ -21,7 +21,11 @@ fn run(cli: &Cli) -> Result<(), ViewerError> {
                 report.adapter,
                 ms,
                 1000.0 / ms,
+                report.update,
                 report.cpu_update_ms.unwrap_or(0.0),
+                report
+                    .gpu_update_ms
+                    .map_or("n/a".to_owned(), |g| format!("{g:.3} ms")),
                 report
                     .gpu_ms
                     .map_or("n/a".to_owned(), |g| format!("{g:.2} ms"))

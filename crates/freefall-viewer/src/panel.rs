@@ -238,6 +238,12 @@ fn scene_section(
         ui.add(egui::DragValue::new(&mut s.seed));
         ui.checkbox(&mut s.prewarm, "prewarm");
     });
+    ui.horizontal(|ui| {
+        use crate::settings::UpdatePath;
+        ui.label("update");
+        ui.radio_value(&mut s.update, Some(UpdatePath::Cpu), "CPU");
+        ui.radio_value(&mut s.update, Some(UpdatePath::Gpu), "GPU compute");
+    });
     ui.add(
         egui::Slider::new(&mut s.emitter_height, 0.5..=30.0)
             .suffix(" m")

@@ -44,8 +44,10 @@ pub struct LineVertex {
 pub struct SceneFrame<'a> {
     /// The camera.
     pub camera: &'a OrbitCamera,
-    /// All petals, uploaded as one instance buffer.
+    /// All petals, uploaded as one instance buffer (ignored when `gpu_instances` is set).
     pub instances: &'a [Instance],
+    /// The GPU update's instance buffer and its record count: drawn as is, nothing uploaded.
+    pub gpu_instances: Option<(&'a wgpu::Buffer, u32)>,
     /// Line-list vertices (pairs), trails and wind arrows.
     pub lines: &'a [LineVertex],
     /// Outline of the petal mesh.
@@ -79,6 +81,9 @@ pub struct SceneRenderer {
     mesh_indices: wgpu::Buffer,
     mesh_index_count: u32,
     mesh_key: (ShapeKind, u32),
+    /// Draw every other grid line of the petal mesh (a CPU adapter: lavapipe is bound by
+    /// triangle setup, and a 3 mm petal needs no 32 triangles there).
+    coarse_mesh: bool,
     instance_buffer: wgpu::Buffer,
     instance_capacity: usize,
     line_buffer: wgpu::Buffer,
@@ -114,6 +119,22 @@ fn outline(shape: ShapeKind) -> MeshOutline {
         ShapeKind::Rectangle => MeshOutline::Rectangle,
         ShapeKind::Ellipse => MeshOutline::Ellipse,
     }
+}
+
+/// The triangles of `mesh` over every other vertex row and column of its square grid: a
+/// quarter of the triangles, the same outline, cup and normals at the vertices kept.
+fn coarse_indices(mesh: &PetalMesh) -> Vec<u16> {
+    let side = (mesh.vertices.len() as f64).sqrt() as u16; // n + 1 vertices per row
+    let n = side - 1;
+    let mut indices = Vec::new();
+    for j in (0..n.saturating_sub(1)).step_by(2) {
+        for i in (0..n.saturating_sub(1)).step_by(2) {
+            let v = j * side + i;
+            let (right, down) = (v + 2, v + 2 * side);
+            indices.extend_from_slice(&[v, down, right, right, down, down + 2]);
+        }
+    }
+    indices
 }
 
 impl SceneRenderer {
@@ -222,9 +243,11 @@ impl SceneRenderer {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
         })];
-        use wgpu::CompareFunction::{Always, LessEqual};
+        use wgpu::CompareFunction::LessEqual;
         use wgpu::PrimitiveTopology::{LineList, TriangleList};
-        let sky = make(shaders::SKY, &[], TriangleList, false, Always, None);
+        // The sky is drawn after the ground at the far plane with a depth test, so it is only
+        // shaded where the ground does not cover (the same image, fewer fragments).
+        let sky = make(shaders::SKY, &[], TriangleList, false, LessEqual, None);
         let ground = make(shaders::GROUND, &[], TriangleList, true, LessEqual, None);
         let petals = make(
             shaders::PETAL,
@@ -268,6 +291,7 @@ impl SceneRenderer {
             mesh_indices,
             mesh_index_count: 0,
             mesh_key: (ShapeKind::Ellipse, u32::MAX),
+            coarse_mesh: gpu.is_cpu_adapter(),
             instance_buffer: create_buffer(device, "instances", 16, wgpu::BufferUsages::VERTEX),
             instance_capacity: 0,
             line_buffer: create_buffer(device, "lines", 16, wgpu::BufferUsages::VERTEX),
@@ -320,9 +344,14 @@ impl SceneRenderer {
             return;
         }
         let mesh = PetalMesh::build(outline(shape), aspect);
+        let indices = if self.coarse_mesh {
+            coarse_indices(&mesh)
+        } else {
+            mesh.indices
+        };
         queue.write_buffer(&self.mesh_vertices, 0, bytemuck::cast_slice(&mesh.vertices));
-        queue.write_buffer(&self.mesh_indices, 0, bytemuck::cast_slice(&mesh.indices));
-        self.mesh_index_count = mesh.indices.len() as u32;
+        queue.write_buffer(&self.mesh_indices, 0, bytemuck::cast_slice(&indices));
+        self.mesh_index_count = indices.len() as u32;
         self.mesh_key = key;
     }
 
@@ -369,7 +398,7 @@ impl SceneRenderer {
             );
             self.instance_capacity = capacity;
         }
-        if !frame.instances.is_empty() {
+        if !frame.instances.is_empty() && frame.gpu_instances.is_none() {
             queue.write_buffer(
                 &self.instance_buffer,
                 0,
@@ -422,21 +451,47 @@ impl SceneRenderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.set_pipeline(&self.sky);
-        pass.draw(0..3, 0..1);
         pass.set_pipeline(&self.ground);
         pass.draw(0..6, 0..1);
-        if !frame.instances.is_empty() {
+        pass.set_pipeline(&self.sky);
+        pass.draw(0..3, 0..1);
+        let (instances, count) = match frame.gpu_instances {
+            Some((buffer, count)) => (buffer, count),
+            None => (&self.instance_buffer, frame.instances.len() as u32),
+        };
+        if count > 0 {
             pass.set_pipeline(&self.petals);
             pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
-            pass.set_vertex_buffer(1, self.instance_buffer.slice(..));
+            pass.set_vertex_buffer(1, instances.slice(..));
             pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint16);
-            pass.draw_indexed(0..self.mesh_index_count, 0, 0..frame.instances.len() as u32);
+            pass.draw_indexed(0..self.mesh_index_count, 0, 0..count);
         }
         if !frame.lines.is_empty() {
             pass.set_pipeline(&self.lines);
             pass.set_vertex_buffer(0, self.line_buffer.slice(..));
             pass.draw(0..frame.lines.len() as u32, 0..1);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_coarse_mesh_is_a_quarter_of_the_triangles_on_even_vertices() {
+        let mesh = PetalMesh::build(MeshOutline::Ellipse, 0.6);
+        let coarse = coarse_indices(&mesh);
+        assert_eq!(coarse.len() * 4, mesh.indices.len());
+        let side = (mesh.vertices.len() as f64).sqrt() as u16;
+        for &v in &coarse {
+            assert_eq!((v % side % 2, v / side % 2), (0, 0), "vertex {v}");
+        }
+        // Same winding as the full mesh: the normal of the first triangle points up.
+        let p = |i: u16| Vec3::from_array(mesh.vertices[i as usize].position);
+        let n = (p(coarse[1]) - p(coarse[0])).cross(p(coarse[2]) - p(coarse[0]));
+        let m = (p(mesh.indices[1]) - p(mesh.indices[0]))
+            .cross(p(mesh.indices[2]) - p(mesh.indices[0]));
+        assert!(n.y * m.y > 0.0);
     }
 }

@@ -268,6 +268,31 @@ pub struct SceneSettings {
     /// Drawn size over true size: a 14 mm petal is a speck from a few metres away, so the
     /// default draws petals larger than life. View-only; 1 is true size.
     pub size_exaggeration: f32,
+    /// Where the petals are advanced; `None` picks by adapter (the CPU on a software
+    /// adapter such as lavapipe, the GPU compute pass on a real GPU).
+    pub update: Option<UpdatePath>,
+}
+
+/// Where the petal storm is advanced each frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UpdatePath {
+    /// The core's `PetalField::step` on the CPU, instances uploaded every frame.
+    Cpu,
+    /// The compute pass of [`crate::gpu_update`]: no per-frame upload.
+    Gpu,
+}
+
+impl UpdatePath {
+    /// The default for an adapter: the CPU path on a software adapter (where a compute pass
+    /// is CPU work too, and the trails and live count stay available), the GPU path on a
+    /// real GPU.
+    pub fn default_for(cpu_adapter: bool) -> UpdatePath {
+        if cpu_adapter {
+            UpdatePath::Cpu
+        } else {
+            UpdatePath::Gpu
+        }
+    }
 }
 
 impl Default for SceneSettings {
@@ -283,6 +308,7 @@ impl Default for SceneSettings {
             emitter_radius: 4.0,
             prewarm: true,
             size_exaggeration: 3.0,
+            update: None,
         }
     }
 }
@@ -332,6 +358,7 @@ impl ViewerSettings {
             || self.scene.emitter_height != old.scene.emitter_height
             || self.scene.emitter_radius != old.scene.emitter_radius
             || self.scene.prewarm != old.scene.prewarm
+            || self.scene.update != old.scene.update
     }
 }
 

@@ -20,7 +20,8 @@
 //! β = 5/3.
 
 use crate::error::ViewerError;
-use crate::settings::ViewerSettings;
+use crate::gpu_update::GpuUpdate;
+use crate::settings::{UpdatePath, ViewerSettings};
 use freefall_core::glam::Vec3;
 use freefall_core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, OrientationNoise, PetalField,
@@ -60,6 +61,20 @@ pub struct Storm {
     wind: Arc<WindField>,
     start_time: f64,
     failure: Option<String>,
+    /// The GPU update, once attached ([`Storm::attach_gpu`]); the CPU field is then only the
+    /// configuration and the wind.
+    gpu: Option<GpuStorm>,
+    /// Prewarm still to run on the GPU (seconds, frame length) for a GPU-path storm.
+    gpu_prewarm: Option<(f32, f32)>,
+    /// The path the settings asked for when it was built.
+    built_for: UpdatePath,
+}
+
+/// The compute-pass update and the device it runs on.
+struct GpuStorm {
+    update: GpuUpdate,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
 }
 
 impl std::fmt::Debug for Storm {
@@ -178,17 +193,90 @@ impl Storm {
 
         // 5. Prewarm: one lifetime (fall from the emitter, rest, fade), so the air and the
         // ground are already full.
+        // On the GPU path the field stays pristine here; the prewarm runs on the GPU once the
+        // device is attached.
         let mut start_time = 0.0;
+        let mut gpu_prewarm = None;
+        let prewarm = (lifetime.min(MAX_PREWARM), PREWARM_FRAME);
         if scene.prewarm {
-            field.prewarm(lifetime.min(MAX_PREWARM), PREWARM_FRAME)?;
-            start_time = field.time();
+            if scene.update == Some(UpdatePath::Gpu) {
+                gpu_prewarm = Some(prewarm);
+            } else {
+                field.prewarm(prewarm.0, prewarm.1)?;
+                start_time = field.time();
+            }
         }
         Ok(Storm {
             field,
             wind,
             start_time,
             failure: None,
+            gpu: None,
+            gpu_prewarm,
+            built_for: scene.update.unwrap_or(UpdatePath::Cpu),
         })
+    }
+
+    /// Moves the storm onto the GPU update (its field must be pristine: built for
+    /// [`UpdatePath::Gpu`]) and runs its prewarm there. A no-op when already attached.
+    ///
+    /// # Errors
+    /// [`ViewerError::GpuUpdate`] when the field cannot run on the GPU (see
+    /// [`GpuUpdate::supports`]), or a prewarm the runtime rejects.
+    pub fn attach_gpu(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<(), ViewerError> {
+        if self.gpu.is_some() {
+            return Ok(());
+        }
+        let mut update = GpuUpdate::new(device, self.field.clone())?;
+        if device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+            update.set_timer(device, queue);
+        }
+        if let Some((duration, frame)) = self.gpu_prewarm.take() {
+            update.prewarm(device, queue, duration, frame)?;
+            self.start_time = update.time();
+        }
+        self.gpu = Some(GpuStorm {
+            update,
+            device: device.clone(),
+            queue: queue.clone(),
+        });
+        Ok(())
+    }
+
+    /// The GPU update's instance buffer and record count, when the storm runs on the GPU:
+    /// the draw reads it directly (nothing is uploaded per frame).
+    pub fn gpu_instances(&self) -> Option<(&wgpu::Buffer, u32)> {
+        self.gpu
+            .as_ref()
+            .map(|g| (g.update.instance_buffer(), g.update.capacity() as u32))
+    }
+
+    /// The path the settings asked for (a GPU-path storm runs on the CPU until
+    /// [`Storm::attach_gpu`]).
+    pub fn built_for(&self) -> UpdatePath {
+        self.built_for
+    }
+
+    /// GPU milliseconds of the last frame's update passes, from timestamp queries (waits for
+    /// the GPU: for benchmarks, not for a frame loop). `None` on the CPU path or without
+    /// timestamps.
+    pub fn last_gpu_update_ms(&self) -> Option<f64> {
+        self.gpu
+            .as_ref()
+            .and_then(|g| g.update.last_step_ms(&g.device))
+    }
+
+    /// Which path advances the storm now.
+    pub fn update_path(&self) -> UpdatePath {
+        if self.gpu.is_some() {
+            UpdatePath::Gpu
+        } else {
+            UpdatePath::Cpu
+        }
     }
 
     /// The running field.
@@ -209,7 +297,15 @@ impl Storm {
         if dt == 0.0 {
             return;
         }
-        if let Err(e) = self.field.step(dt) {
+        let result = match &mut self.gpu {
+            Some(g) => g
+                .update
+                .step(&g.device, &g.queue, dt)
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
+            None => self.field.step(dt).map_err(|e| e.to_string()),
+        };
+        if let Err(e) = result {
             if self.failure.is_none() {
                 let message = format!("simulation step failed: {e}");
                 eprintln!("freefall-viewer: {message}");
@@ -219,21 +315,30 @@ impl Storm {
     }
 
     /// The instances to draw this frame, uploaded to the GPU as one buffer; free slots are
-    /// instances of zero scale and zero alpha.
+    /// instances of zero scale and zero alpha. Empty on the GPU path (they live in
+    /// [`Storm::gpu_instances`] and are never read back).
     pub fn instances(&self) -> &[Instance] {
-        self.field.instances()
+        if self.gpu.is_some() {
+            &[]
+        } else {
+            self.field.instances()
+        }
     }
 
-    /// How many of [`Storm::instances`] are petals (airborne, resting or fading).
+    /// How many of [`Storm::instances`] are petals (airborne, resting or fading); on the GPU
+    /// path, which keeps no count on the CPU, the number of slots drawn.
     pub fn alive(&self) -> usize {
-        self.field.alive()
+        match &self.gpu {
+            Some(g) => g.update.capacity(),
+            None => self.field.alive(),
+        }
     }
 
     /// The wind velocity (m/s, world frame, y up) at a point now (zero below z0 and for a
     /// non-finite point), for the wind slice.
     pub fn wind_at(&self, position: Vec3) -> Vec3 {
         let mut out = [WindSample::default()];
-        self.wind.sample(&[position], self.field.time(), &mut out);
+        self.wind.sample(&[position], self.field_time(), &mut out);
         out[0].velocity
     }
 
@@ -242,12 +347,31 @@ impl Storm {
     /// # Errors
     /// The core's [`RuntimeError::InvalidSpawnRate`] for a negative or non-finite rate.
     pub fn set_spawn_rate(&mut self, rate: f64) -> Result<(), RuntimeError> {
+        if let Some(g) = &mut self.gpu {
+            return g
+                .update
+                .set_spawn_rate(&g.queue, 0, rate as f32)
+                .map_err(|e| match e {
+                    crate::gpu_update::GpuUpdateError::Runtime(r) => r,
+                    _ => RuntimeError::InvalidSpawnRate {
+                        emitter: 0,
+                        rate: rate as f32,
+                    },
+                });
+        }
         self.field.set_spawn_rate(0, rate as f32)
+    }
+
+    /// Field time now, seconds (including the prewarm).
+    fn field_time(&self) -> f64 {
+        self.gpu
+            .as_ref()
+            .map_or(self.field.time(), |g| g.update.time())
     }
 
     /// Simulated seconds since the first frame (the prewarm not counted).
     pub fn time(&self) -> f32 {
-        (self.field.time() - self.start_time) as f32
+        (self.field_time() - self.start_time) as f32
     }
 
     /// The first failure of a step, if any, shown in the panel.

@@ -9,7 +9,7 @@ use crate::overlays::{self, Trails};
 use crate::panel::{self, PanelInfo, Stats};
 use crate::readout::{self, Readout};
 use crate::scene_renderer::{SceneFrame, SceneRenderer};
-use crate::settings::ViewerSettings;
+use crate::settings::{UpdatePath, ViewerSettings};
 use crate::storm::Storm;
 use crate::storm_builder::{BuildResult, StormBuilder};
 use freefall_db::Database;
@@ -70,6 +70,9 @@ pub struct Viewer {
     egui_renderer: egui_wgpu::Renderer,
     timer: Option<GpuTimer>,
     adapter: String,
+    /// The device and queue, for attaching GPU-path storms as they are installed.
+    device: wgpu::Device,
+    queue: wgpu::Queue,
 }
 
 impl std::fmt::Debug for Viewer {
@@ -90,14 +93,27 @@ impl Viewer {
     pub fn new(
         gpu: &Gpu,
         color_format: wgpu::TextureFormat,
-        settings: ViewerSettings,
+        mut settings: ViewerSettings,
         options: ViewerOptions,
     ) -> Result<Viewer, ViewerError> {
         let builder = StormBuilder::new(options.database.clone());
-        let storm = builder.build_now(&settings)?;
+        let update = settings
+            .scene
+            .update
+            .unwrap_or(UpdatePath::default_for(gpu.is_cpu_adapter()));
+        settings.scene.update = Some(update);
+        let mut storm = builder.build_now(&settings)?;
+        if storm.built_for() == UpdatePath::Gpu {
+            storm.attach_gpu(&gpu.device, &gpu.queue)?;
+        }
         let egui = egui::Context::default();
         if options.no_animations {
             egui.all_styles_mut(|style| style.animation_time = 0.0);
+        }
+        if gpu.is_cpu_adapter() {
+            // Feathering rings every shape with thin anti-aliasing triangles; on a software
+            // rasterizer the panel's triangles cost more than the whole scene.
+            egui.tessellation_options_mut(|o| o.feathering = false);
         }
         let scene = SceneRenderer::new(gpu, color_format);
         let egui_renderer = egui_wgpu::Renderer::new(
@@ -131,6 +147,8 @@ impl Viewer {
             egui_renderer,
             timer,
             adapter: gpu.describe(),
+            device: gpu.device.clone(),
+            queue: gpu.queue.clone(),
         };
         viewer.record_overlays();
         Ok(viewer)
@@ -155,6 +173,11 @@ impl Viewer {
     /// shows in red).
     pub fn error(&self) -> Option<&str> {
         self.error.as_deref().or(self.storm.error())
+    }
+
+    /// The running storm.
+    pub fn storm(&self) -> &Storm {
+        &self.storm
     }
 
     /// The instances of the running storm.
@@ -199,17 +222,28 @@ impl Viewer {
 
     fn install(&mut self, result: BuildResult) {
         match result {
-            Ok(mut storm) => {
-                // A rate changed while this was being built went to the old field only. The
-                // panel offers only valid rates; on a rejected one the build's rate stays.
-                let _ = storm.set_spawn_rate(self.settings.scene.spawn_rate);
-                self.storm = storm;
-                self.error = None;
-                self.trails.clear();
-            }
+            Ok(mut storm) => match self.attach(&mut storm) {
+                Err(e) => self.error = Some(e.to_string()),
+                Ok(()) => {
+                    // A rate changed while this was being built went to the old field only. The
+                    // panel offers only valid rates; on a rejected one the build's rate stays.
+                    let _ = storm.set_spawn_rate(self.settings.scene.spawn_rate);
+                    self.storm = storm;
+                    self.error = None;
+                    self.trails.clear();
+                }
+            },
             Err(e) => self.error = Some(e.to_string()),
         }
         self.record_overlays();
+    }
+
+    /// Moves a storm built for the GPU path onto this device.
+    fn attach(&self, storm: &mut Storm) -> Result<(), ViewerError> {
+        if storm.built_for() == UpdatePath::Gpu {
+            storm.attach_gpu(&self.device, &self.queue)?;
+        }
+        Ok(())
     }
 
     fn record_overlays(&mut self) {
@@ -284,7 +318,10 @@ impl Viewer {
         };
         let info = PanelInfo {
             stats: self.stats,
-            source: Storm::NAME,
+            source: match self.storm.update_path() {
+                UpdatePath::Cpu => Storm::NAME,
+                UpdatePath::Gpu => "freefall runtime, GPU compute",
+            },
             adapter: &self.adapter,
             msaa: self.scene.samples(),
             timestamps: self.timer.is_some(),
@@ -338,6 +375,7 @@ impl Viewer {
         let frame = SceneFrame {
             camera: &self.camera,
             instances: self.storm.instances(),
+            gpu_instances: self.storm.gpu_instances(),
             lines: &self.lines,
             shape: self.settings.object.shape,
             aspect: self.settings.object.aspect(),
