@@ -417,6 +417,17 @@ mod tests {
         );
     }
 
+    #[test]
+    fn the_update_path_is_chosen_by_flag_or_left_to_the_adapter() {
+        let path = |args: &[&str]| parse(args).unwrap().settings().unwrap().scene.update;
+        assert_eq!(path(&[]), None);
+        assert_eq!(path(&["--update", "gpu"]), Some(UpdatePath::Gpu));
+        assert_eq!(path(&["--update", "cpu"]), Some(UpdatePath::Cpu));
+        assert!(parse(&["--update", "tpu"]).is_err());
+        assert_eq!(UpdatePath::default_for(true), UpdatePath::Cpu);
+        assert_eq!(UpdatePath::default_for(false), UpdatePath::Gpu);
+    }
+
     /// Negative values inside documented ranges parse (they used to read as unknown flags).
     #[test]
     fn negative_values_in_range_are_accepted() {

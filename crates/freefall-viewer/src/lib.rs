@@ -11,7 +11,12 @@
 //!   maps onto the runtime and the wind); [`storm_builder`] rebuilds it off the frame loop.
 //! * [`settings`]: everything the panel edits; objects are the core's synthesis presets.
 //! * [`scene_renderer`] and the WGSL in `src/shaders/` ([`shaders`]): sky, ground, petals,
-//!   line overlays; MSAA 4× where the adapter supports it, depth buffer.
+//!   line overlays; MSAA 4× where the adapter supports it (none on a software adapter),
+//!   depth buffer.
+//! * [`gpu_update`] and `src/shaders/update.wgsl`: the same runtime as a WGSL compute pass
+//!   that writes the instance buffer the draw reads (`--update gpu`; the default on a real
+//!   GPU, the CPU path on software adapters such as lavapipe), checked slot by slot against
+//!   the CPU runtime in `tests/gpu/gpu_update.rs`.
 //! * [`viewer::Viewer`]: one frame = panel, simulation step, scene pass, egui pass; shared by
 //!   [`windowed`] (winit 0.30) and [`headless`] (offscreen, PNG readback).
 //!
