@@ -16,7 +16,7 @@
 //!   pattern's shift) go into one 256-byte slot of a uniform buffer.
 //!
 //! Per sub-step two dispatches: `choose_spawns` (one invocation per emitter: the owed-spawn
-//! accumulator, the probe of [`SPAWN_PROBE`] slots from the cursor, the soft cap) marks the
+//! accumulator, the probe of [`freefall_core::runtime::SPAWN_PROBE`] slots from the cursor, the soft cap) marks the
 //! slots to spawn; `advance` (one invocation per slot) spawns the marked ones with the CPU's
 //! counter-based SplitMix64 draws (64-bit arithmetic on `u32` pairs) and advances every petal
 //! with the CPU kernel's operations in the CPU kernel's order.
@@ -184,7 +184,7 @@ pub struct GpuUpdate {
 
 fn storage_limit(device: &wgpu::Device) -> u64 {
     let l = device.limits();
-    u64::from(l.max_storage_buffer_binding_size).min(l.max_buffer_size)
+    l.max_storage_buffer_binding_size.min(l.max_buffer_size)
 }
 
 fn buffer(
@@ -550,7 +550,7 @@ impl GpuUpdate {
             let writes = self.timer.as_ref().and_then(|t| {
                 let begin = (k == 0).then_some(0);
                 let end = (k == last).then_some(1);
-                (begin.is_some() || end.is_some()).then(|| wgpu::ComputePassTimestampWrites {
+                (begin.is_some() || end.is_some()).then_some(wgpu::ComputePassTimestampWrites {
                     query_set: &t.queries,
                     beginning_of_pass_write_index: begin,
                     end_of_pass_write_index: end,
