@@ -675,10 +675,7 @@ impl GpuUpdate {
     }
 
     /// Copies the instances, phases and spawn counts back (waits for the GPU): for tests
-    /// and tools, never needed to draw.
-    ///
-    /// # Errors
-    /// [`GpuUpdateError::BufferTooLarge`] is not possible here; a failed map gives `None`.
+    /// and tools, never needed to draw. `None` when mapping the copies fails.
     pub fn read_back(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Option<GpuSnapshot> {
         let n = u64::from(self.capacity);
         let instance_bytes = n * std::mem::size_of::<Instance>() as u64;

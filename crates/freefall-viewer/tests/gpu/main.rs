@@ -1,6 +1,7 @@
 //! The viewer's tests on a real GPU pipeline (lavapipe in CI, `WGPU_BACKEND=vulkan`), one test
 //! binary: `headless_render` renders in this process, `binary` runs the real `freefall-viewer`
-//! executable in child processes.
+//! executable in child processes, `gpu_update` holds the compute-pass update to the CPU
+//! runtime slot by slot.
 
 mod binary;
 mod common;
