@@ -37,6 +37,10 @@ fn device() -> Gpu {
 /// mix and a soft cap it keeps hitting (the blocked path and the live count), in a
 /// turbulent plane wind with orientation noise.
 fn field() -> (PetalField, Arc<WindField>) {
+    field_in(FieldLayout::Plane, 64)
+}
+
+fn field_in(layout: FieldLayout, size: usize) -> (PetalField, Arc<WindField>) {
     let disk = EmitterArea::Disk {
         center: Vec3::new(-2.0, 3.0, 0.5),
         radius: 1.5,
@@ -52,8 +56,8 @@ fn field() -> (PetalField, Arc<WindField>) {
     let config = FieldConfig::new(11, emitters);
     let wind = Arc::new(
         WindField::generate(&WindFieldConfig {
-            layout: FieldLayout::Plane,
-            size: 64,
+            layout,
+            size,
             spacing: 1.0,
             mean_speed: 2.5,
             reference_height: 10.0,
@@ -218,6 +222,54 @@ fn the_gpu_update_follows_the_cpu_runtime_slot_by_slot() {
         }
     }
     eprintln!("at most {apart_total} slots one sub-step apart at a checkpoint");
+}
+
+/// Runs `frames` frames of 1/60 s on both and checks every checkpoint.
+fn follow(make: impl Fn() -> PetalField, frames: u32) {
+    let gpu = device();
+    let mut cpu = make();
+    let mut update = GpuUpdate::new(&gpu.device, make()).expect("the field runs on the GPU");
+    for frame in 1..=frames {
+        cpu.step(1.0 / 60.0).unwrap();
+        update.step(&gpu.device, &gpu.queue, 1.0 / 60.0).unwrap();
+        if frame % 100 == 0 {
+            let snapshot = update.read_back(&gpu.device, &gpu.queue).unwrap();
+            let t = compare(&cpu, &snapshot);
+            eprintln!(
+                "frame {frame}: {} live, {} apart, {} different, worst {:.2e} m",
+                t.live, t.apart, t.different, t.worst_position
+            );
+            assert_eq!(t.different, 0, "frame {frame}");
+            assert!(t.apart * 100 <= t.live, "frame {frame}");
+            let spawned: u64 = snapshot.spawn_counts.iter().map(|&c| u64::from(c)).sum();
+            assert_eq!(spawned, cpu.spawned());
+        }
+    }
+}
+
+/// The volume sampler (trilinear, its own log law and Taylor shift), uniform wind and still
+/// air follow the CPU as the plane does.
+#[test]
+fn volume_uniform_and_still_winds_follow_the_cpu_too() {
+    follow(|| field_in(FieldLayout::Volume, 20).0, 400);
+    follow(
+        || {
+            let (mut f, _) = field();
+            f.set_wind(freefall_core::wind::UniformWind {
+                velocity: Vec3::new(0.7, 0.1, -0.4),
+            });
+            f
+        },
+        300,
+    );
+    follow(
+        || {
+            let (mut f, _) = field();
+            f.set_wind(freefall_core::wind::StillAir);
+            f
+        },
+        300,
+    );
 }
 
 #[test]
