@@ -4,7 +4,7 @@ use crate::camera::OrbitCamera;
 use crate::error::ViewerError;
 use crate::headless::HeadlessOptions;
 use crate::settings::{
-    FluidKind, ObjectSettings, ShapeKind, ViewerSettings, MAX_PETALS, MAX_TRAILS,
+    FluidKind, ObjectSettings, ShapeKind, UpdatePath, ViewerSettings, MAX_PETALS, MAX_TRAILS,
 };
 use crate::viewer::ViewerOptions;
 use crate::windowed::{PresentChoice, WindowOptions};
@@ -92,6 +92,11 @@ pub struct Cli {
     /// Start with an empty sky instead of one already full of petals.
     #[arg(long)]
     pub no_prewarm: bool,
+    /// Where the petals are advanced: `cpu` (the runtime's step, instances uploaded every
+    /// frame) or `gpu` (a compute pass writing the instance buffer; no trails, no live
+    /// count). Default: `cpu` on a software adapter such as lavapipe, `gpu` on a real GPU.
+    #[arg(long, value_parser = ["cpu", "gpu"])]
+    pub update: Option<String>,
     /// Start paused.
     #[arg(long)]
     pub paused: bool,
@@ -301,6 +306,10 @@ impl Cli {
         s.scene.trails = self.trails;
         s.scene.size_exaggeration = self.size_exaggeration as f32;
         s.scene.prewarm = !self.no_prewarm;
+        s.scene.update = self.update.as_deref().map(|u| match u {
+            "gpu" => UpdatePath::Gpu,
+            _ => UpdatePath::Cpu,
+        });
         s.scene.paused = self.paused;
         s.show_panel = !self.hide_panel;
         Ok(s)
@@ -406,6 +415,17 @@ mod tests {
             parse(&["--screenshot", "a.png"]).is_err(),
             "needs --headless"
         );
+    }
+
+    #[test]
+    fn the_update_path_is_chosen_by_flag_or_left_to_the_adapter() {
+        let path = |args: &[&str]| parse(args).unwrap().settings().unwrap().scene.update;
+        assert_eq!(path(&[]), None);
+        assert_eq!(path(&["--update", "gpu"]), Some(UpdatePath::Gpu));
+        assert_eq!(path(&["--update", "cpu"]), Some(UpdatePath::Cpu));
+        assert!(parse(&["--update", "tpu"]).is_err());
+        assert_eq!(UpdatePath::default_for(true), UpdatePath::Cpu);
+        assert_eq!(UpdatePath::default_for(false), UpdatePath::Gpu);
     }
 
     /// Negative values inside documented ranges parse (they used to read as unknown flags).
