@@ -30,6 +30,8 @@ mod rng;
 mod snapshot;
 mod state;
 mod step;
+#[cfg(test)]
+mod step_reference;
 mod synthesized;
 mod tilt;
 

@@ -8,7 +8,7 @@
 //! sign-aligned so plain normalised lerp never takes the long way round.
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Quat, Vec3};
+use glam::{Quat, Vec3, Vec4};
 
 use super::error::RuntimeError;
 use super::rng::SpawnRng;
@@ -23,6 +23,18 @@ pub(crate) struct PoseSample {
     pub(crate) reserved: f32,
     /// Unit quaternion `[x, y, z, w]`.
     pub(crate) rotation: [f32; 4],
+}
+
+impl PoseSample {
+    /// The sample as (offset with w = `reserved`, rotation).
+    #[inline]
+    fn halves(&self) -> (Vec4, Vec4) {
+        let [o0, o1, o2] = self.offset;
+        (
+            Vec4::new(o0, o1, o2, self.reserved),
+            Vec4::from_array(self.rotation),
+        )
+    }
 }
 
 /// Where one motion lives in the table.
@@ -334,6 +346,22 @@ impl MotionLibrary {
         let q1 = glam::Vec4::from_array(s1.rotation);
         let q = (q0 + (q1 - q0) * a).normalize();
         (p0 + (p1 - p0) * a, Quat::from_vec4(q))
+    }
+
+    /// What the per-frame kernel reads: the linear interpolations of offset and rotation
+    /// at local time `t` in [0, duration), the rotation not yet normalised (the kernel does
+    /// that lane-wide). Same lookup as [`MotionLibrary::pose`], with each sample read as two
+    /// 4-wide loads.
+    #[inline]
+    pub(crate) fn pose_lerp(&self, clip: &Clip, t: f32) -> (Vec4, Vec4) {
+        let f = t * self.sample_rate;
+        let i = (f as u32).min(clip.intervals - 1);
+        let a = f - i as f32;
+        let base = (clip.first + i) as usize;
+        let [s0, s1] = [&self.samples[base], &self.samples[base + 1]];
+        let (o0, q0) = s0.halves();
+        let (o1, q1) = s1.halves();
+        (o0 + (o1 - o0) * a, q0 + (q1 - q0) * a)
     }
 
     /// Checks every kind has at least one motion.

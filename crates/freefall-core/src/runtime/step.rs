@@ -3,19 +3,34 @@
 //! Each petal is updated from its own state, its own slot index and the wind at its own
 //! position only, so the result does not depend on how petals are split into chunks or
 //! threads.
+//!
+//! A batch of [`BATCH`] slots goes through four passes (issue 15):
+//!
+//! 1. gather the positions of the airborne petals due a wind refresh and sample them in one
+//!    call, then turn the samples into holds (velocity + eq 5.11 tilt);
+//! 2. per slot, the lifecycle (scalar, branchy, cheap): for an airborne petal the wind
+//!    carry, the motion clock and its loop, and the pose-table lookup with the linear
+//!    interpolation of offset and rotation; its inputs go into the per-field lane arrays of
+//!    [`Lanes`];
+//! 3. over the lanes (plain `f32` arrays that LLVM vectorises on baseline SSE2): the nlerp
+//!    normalisation, the yaw rotation of the offset, and the two quaternion products
+//!    tilt · yaw · q written out for the zero components of a yaw and of a tilt;
+//! 4. per airborne petal: [`ground_contact`] (the one place that decides a landing), the
+//!    flight-time limit, and the instance write.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 use super::instance::Instance;
 use super::motion_library::MotionLibrary;
 use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
-use super::tilt::{gust_tilt, tilt_quat};
+use super::tilt::gust_tilt;
 use crate::wind::{WindSample, WindSource};
 
-/// Petals per wind-sampling batch (stack buffers of positions and samples, ~9 KiB).
-pub(crate) const BATCH: usize = 256;
+/// Petals per batch: one wind-sampling call and one pass of the lane arrays ([`Lanes`],
+/// ~8 KiB, plus ~5 KiB of positions and samples: all of it stays in L1).
+pub(crate) const BATCH: usize = 128;
 
 /// Everything the kernel needs that is the same for every petal in a sub-step.
 pub(crate) struct SubStep<'a> {
@@ -52,6 +67,17 @@ pub(crate) struct Chunk<'a> {
 
 /// Advances one chunk of petals by `step.h`, in batches of [`BATCH`].
 pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
+    #[cfg(test)]
+    if super::step_reference::USE_REFERENCE.with(|r| r.get()) {
+        return super::step_reference::advance_chunk(step, chunk);
+    }
+    // Zeroed once per chunk, reused by every batch.
+    let mut scratch = Scratch {
+        positions: [Vec3::ZERO; BATCH],
+        wind: [WindSample::default(); BATCH],
+        fresh: [WindHold::STALE; BATCH],
+        lanes: Lanes::default(),
+    };
     let len = chunk.phases.len();
     let mut start = 0;
     while start < len {
@@ -66,8 +92,96 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
                 holds: &mut chunk.holds[start..end],
                 instances: &mut chunk.instances[start..end],
             },
+            &mut scratch,
         );
         start = end;
+    }
+}
+
+/// Per-batch working arrays, reused across the batches of a chunk.
+struct Scratch {
+    /// Positions of the petals due a wind sample (pass 1).
+    positions: [Vec3; BATCH],
+    /// Their samples.
+    wind: [WindSample; BATCH],
+    /// The holds made from them, in the same order.
+    fresh: [WindHold; BATCH],
+    lanes: Lanes,
+}
+
+/// The airborne petals of one batch, one array per field (structure of arrays), so the
+/// arithmetic of pass 3 runs four petals per SSE instruction. Entry k belongs to slot
+/// `slot[k]` of the batch.
+struct Lanes {
+    slot: [u8; BATCH],
+    /// Interpolated (not yet normalised) motion rotation, x y z w.
+    q: [[f32; BATCH]; 4],
+    /// Interpolated motion offset, metres, before size and yaw.
+    offset: [[f32; BATCH]; 3],
+    /// Size factor s.
+    size: [f32; BATCH],
+    /// sin(ψ/2), cos(ψ/2) of the yaw.
+    yaw: [[f32; BATCH]; 2],
+    /// Base point, metres.
+    base: [[f32; BATCH]; 3],
+    /// Eq 5.11 tilt as [x, z, w].
+    tilt: [[f32; BATCH]; 3],
+}
+
+impl Default for Lanes {
+    fn default() -> Self {
+        Lanes {
+            slot: [0; BATCH],
+            q: [[0.0; BATCH]; 4],
+            offset: [[0.0; BATCH]; 3],
+            size: [0.0; BATCH],
+            yaw: [[0.0; BATCH]; 2],
+            base: [[0.0; BATCH]; 3],
+            tilt: [[0.0; BATCH]; 3],
+        }
+    }
+}
+
+const _: () = assert!(BATCH <= u8::MAX as usize + 1, "slot indices are u8");
+
+impl Lanes {
+    /// Pass 3 over the first `m` lanes: world position into `offset`, world rotation
+    /// (tilt · yaw · normalised q) into `q`.
+    #[inline]
+    fn pose(&mut self, m: usize) {
+        let [qx, qy, qz, qw] = &mut self.q;
+        let [ox, oy, oz] = &mut self.offset;
+        let (qx, qy, qz, qw) = (&mut qx[..m], &mut qy[..m], &mut qz[..m], &mut qw[..m]);
+        let (ox, oy, oz) = (&mut ox[..m], &mut oy[..m], &mut oz[..m]);
+        let size = &self.size[..m];
+        let (ys, yc) = (&self.yaw[0][..m], &self.yaw[1][..m]);
+        let (bx, by, bz) = (&self.base[0][..m], &self.base[1][..m], &self.base[2][..m]);
+        let (tx, tz, tw) = (&self.tilt[0][..m], &self.tilt[1][..m], &self.tilt[2][..m]);
+        for k in 0..m {
+            // nlerp: normalise the interpolated rotation.
+            let (x, y, z, w) = (qx[k], qy[k], qz[k], qw[k]);
+            let inv = 1.0 / (x * x + y * y + z * z + w * w).sqrt();
+            let (x, y, z, w) = (x * inv, y * inv, z * inv, w * inv);
+            // yaw · q with yaw = (0, s, 0, c).
+            let (s, c) = (ys[k], yc[k]);
+            let rx = c * x + s * z;
+            let ry = c * y + s * w;
+            let rz = c * z - s * x;
+            let rw = c * w - s * y;
+            // tilt · (yaw · q) with tilt = (a, 0, b, d).
+            let (a, b, d) = (tx[k], tz[k], tw[k]);
+            qx[k] = d * rx + a * rw - b * ry;
+            qy[k] = d * ry - a * rz + b * rx;
+            qz[k] = d * rz + a * ry + b * rw;
+            qw[k] = d * rw - a * rx - b * rz;
+            // base + R_ψ(s · offset).
+            let cos = c * c - s * s;
+            let sin = 2.0 * s * c;
+            let (px, py, pz) = (ox[k] * size[k], oy[k] * size[k], oz[k] * size[k]);
+            ox[k] = bx[k] + (cos * px + sin * pz);
+            oy[k] = by[k] + py;
+            oz[k] = bz[k] + (-sin * px + cos * pz);
+        }
     }
 }
 
@@ -102,74 +216,162 @@ impl RefreshClock {
     }
 }
 
-fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
-    // Gather the positions of airborne petals due a wind refresh; sample them in one call.
-    let mut positions = [Vec3::ZERO; BATCH];
+fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>, scratch: &mut Scratch) {
+    let Scratch {
+        positions,
+        wind,
+        fresh,
+        lanes,
+    } = scratch;
+    // Pass 1: gather the positions of airborne petals due a wind refresh; sample them in
+    // one call. Branch-free compaction: every position is read and written at the end of
+    // the list, which only advances for a due petal. The dense, in-order reads let the
+    // hardware prefetcher stream the instance buffer (a sparse read of every 4th one
+    // stalled on it).
     let mut due = 0;
     let mut clock = RefreshClock::new(step, b.first);
-    // Branch-free compaction: every position is read and written at the end of the list,
-    // which only advances for a due petal. The dense, in-order reads let the hardware
-    // prefetcher stream the instance buffer (a sparse read of every 4th one stalled on it).
     for ((&life, hold), inst) in b.phases.iter().zip(b.holds.iter()).zip(b.instances.iter()) {
         let take = clock.tick(hold) & (life == phase::FALLING);
         positions[due.min(BATCH - 1)] = Vec3::from_array(inst.position);
         due += take as usize;
     }
-    let mut wind = [WindSample::default(); BATCH];
+    let mut nonfinite = 0u64;
     if due > 0 {
         step.wind
             .sample(&positions[..due], step.time, &mut wind[..due]);
+        for (sample, hold) in wind[..due].iter().zip(fresh[..due].iter_mut()) {
+            let finite = sample.velocity.is_finite() && sample.gust.is_finite();
+            nonfinite += (!finite) as u64;
+            let sample = if finite {
+                *sample
+            } else {
+                WindSample::default()
+            };
+            *hold = refresh(step, sample);
+        }
     }
 
+    // Pass 2: lifecycle per slot; airborne petals fill the lanes.
+    let h = step.h;
+    let library = step.library;
     let mut next_wind = 0;
-    let mut nonfinite = 0u64;
+    let mut m = 0;
     let mut clock = RefreshClock::new(step, b.first);
-    for ((((cursor, placement), life), hold), inst) in b
+    for (i, ((((cursor, placement), life), hold), inst)) in b
         .cursors
         .iter_mut()
         .zip(b.placements.iter_mut())
         .zip(b.phases.iter_mut())
         .zip(b.holds.iter_mut())
         .zip(b.instances.iter_mut())
+        .enumerate()
     {
         let refresh_due = clock.tick(hold);
         match *life {
             phase::FALLING => {
                 if refresh_due {
-                    let mut sample = wind[next_wind];
+                    *hold = fresh[next_wind];
                     next_wind += 1;
-                    if !(sample.velocity.is_finite() && sample.gust.is_finite()) {
-                        nonfinite += 1;
-                        sample = WindSample::default();
-                    }
-                    *hold = refresh(step, sample);
                 }
-                fly(step, cursor, placement, life, hold, inst);
+                // p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀)): explicit in the wind, exact
+                // in f.
+                placement.base += hold.velocity * h;
+                placement.timer += h;
+                let clip = &library.clips[cursor.clip as usize];
+                cursor.t += h * cursor.rate;
+                if cursor.t >= clip.duration {
+                    // Past the end of the clip: keep playing it from the start, moved on by
+                    // its net displacement so the position stays continuous.
+                    let loops = (cursor.t / clip.duration).floor();
+                    cursor.t -= loops * clip.duration;
+                    if !(cursor.t >= 0.0 && cursor.t < clip.duration) {
+                        cursor.t = 0.0; // f32 rounding at the boundary
+                    }
+                    placement.base +=
+                        placement.yaw_rotate(clip.loop_offset * (cursor.size * loops));
+                }
+                let (offset, q) = library.pose_lerp(clip, cursor.t);
+                lanes.slot[m] = i as u8;
+                lanes.q[0][m] = q.x;
+                lanes.q[1][m] = q.y;
+                lanes.q[2][m] = q.z;
+                lanes.q[3][m] = q.w;
+                lanes.offset[0][m] = offset.x;
+                lanes.offset[1][m] = offset.y;
+                lanes.offset[2][m] = offset.z;
+                lanes.size[m] = cursor.size;
+                lanes.yaw[0][m] = placement.yaw_sin_half;
+                lanes.yaw[1][m] = placement.yaw_cos_half;
+                lanes.base[0][m] = placement.base.x;
+                lanes.base[1][m] = placement.base.y;
+                lanes.base[2][m] = placement.base.z;
+                lanes.tilt[0][m] = hold.tilt[0];
+                lanes.tilt[1][m] = hold.tilt[1];
+                lanes.tilt[2][m] = hold.tilt[2];
+                m += 1;
             }
             phase::RESTING => {
-                placement.timer += step.h;
+                placement.timer += h;
                 if placement.timer >= step.rest_duration {
                     *life = phase::FADING;
                     placement.timer -= step.rest_duration;
                 }
             }
             phase::FADING => {
-                placement.timer += step.h;
+                placement.timer += h;
                 if placement.timer >= step.fade_duration {
                     *life = phase::DEAD;
                     placement.timer = 0.0;
                     *inst = HIDDEN;
                 } else {
-                    let kind = step.library.clips[cursor.clip as usize].kind as usize;
-                    let alpha = step.library.kinds()[kind].tint[3];
+                    let kind = library.clips[cursor.clip as usize].kind as usize;
+                    let alpha = library.kinds()[kind].tint[3];
                     inst.tint[3] = alpha * (1.0 - placement.timer / step.fade_duration);
                 }
             }
             _ => {}
         }
     }
+
+    // Pass 3: the pose arithmetic, lane-wide.
+    lanes.pose(m);
+
+    // Pass 4: landing, flight-time limit, instance write.
+    for k in 0..m {
+        let i = lanes.slot[k] as usize;
+        let placement = &mut b.placements[i];
+        let life = &mut b.phases[i];
+        let inst = &mut b.instances[i];
+        let mut position = Vec3::new(lanes.offset[0][k], lanes.offset[1][k], lanes.offset[2][k]);
+        let mut rotation =
+            Quat::from_xyzw(lanes.q[0][k], lanes.q[1][k], lanes.q[2][k], lanes.q[3][k]);
+        if ground_contact(&mut position, &mut rotation, placement) {
+            *life = phase::RESTING;
+            placement.timer = 0.0;
+        } else if placement.timer >= step.max_flight_time {
+            *life = phase::FADING;
+            placement.timer = 0.0;
+        }
+        inst.position = position.to_array();
+        inst.rotation = rotation.to_array();
+    }
     if nonfinite > 0 {
         step.nonfinite_wind.fetch_add(nonfinite, Ordering::Relaxed);
+    }
+}
+
+/// Ground contact of an airborne petal at its new `position`: the one place the kernel
+/// decides a landing. The ground is the plane y = 0. On contact the petal is put on the
+/// ground lying flat (the rest frame is flat by definition) with its own yaw, and the
+/// function returns `true`.
+#[inline]
+fn ground_contact(position: &mut Vec3, rotation: &mut Quat, placement: &Placement) -> bool {
+    if position.y <= 0.0 {
+        position.y = 0.0;
+        *rotation = placement.yaw();
+        true
+    } else {
+        false
     }
 }
 
@@ -191,51 +393,4 @@ fn refresh(step: &SubStep<'_>, sample: WindSample) -> WindHold {
         velocity: sample.velocity,
         tilt,
     }
-}
-
-/// One airborne petal: wind displacement (thesis §5.3), motion playback, orientation noise,
-/// landing and the flight-time limit.
-#[inline]
-fn fly(
-    step: &SubStep<'_>,
-    cursor: &mut Cursor,
-    placement: &mut Placement,
-    life: &mut u8,
-    hold: &WindHold,
-    inst: &mut Instance,
-) {
-    let h = step.h;
-    // p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀)): explicit in the wind, exact in f.
-    placement.base += hold.velocity * h;
-
-    let clip = &step.library.clips[cursor.clip as usize];
-    cursor.t += h * cursor.rate;
-    if cursor.t >= clip.duration {
-        // Past the end of the clip: keep playing it from the start, moved on by its net
-        // displacement so the position stays continuous.
-        let loops = (cursor.t / clip.duration).floor();
-        cursor.t -= loops * clip.duration;
-        if !(cursor.t >= 0.0 && cursor.t < clip.duration) {
-            cursor.t = 0.0; // f32 rounding at the boundary
-        }
-        placement.base += placement.yaw_rotate(clip.loop_offset * (cursor.size * loops));
-    }
-    let (offset, motion_rotation) = step.library.pose(clip, cursor.t);
-    let mut position = placement.base + placement.yaw_rotate(offset * cursor.size);
-    let yaw = placement.yaw();
-    let mut rotation = tilt_quat(hold.tilt) * (yaw * motion_rotation);
-
-    placement.timer += h;
-    if position.y <= 0.0 {
-        // Landed: lie flat (rest frame is flat by definition) keeping the petal's yaw.
-        position.y = 0.0;
-        rotation = yaw;
-        *life = phase::RESTING;
-        placement.timer = 0.0;
-    } else if placement.timer >= step.max_flight_time {
-        *life = phase::FADING;
-        placement.timer = 0.0;
-    }
-    inst.position = position.to_array();
-    inst.rotation = rotation.to_array();
 }

@@ -10,7 +10,7 @@
 //! Together the tilt quaternion's components differ from the libm version's by less than
 //! 1·10⁻⁵, i.e. the rotations by less than 2·10⁻⁵ rad (`matches_the_wind_module`).
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 
 /// Largest argument the rational form is evaluated at: it reaches 1 at x ≈ 6.298, and
 /// tanh(6.3) = 1 − 6.7·10⁻⁶, so everything beyond is 1.
@@ -66,10 +66,12 @@ pub(crate) fn gust_tilt(gust: Vec3, reference_speed: f32, max_angle: f32) -> [f3
     [gust.z * k, -gust.x * k, c]
 }
 
-/// The quaternion of a `[x, z, w]` tilt from [`gust_tilt`].
+/// The quaternion of a `[x, z, w]` tilt from [`gust_tilt`] (the reference kernel and the
+/// tests; the real kernel multiplies by the three components directly).
 #[inline]
-pub(crate) fn tilt_quat(tilt: [f32; 3]) -> Quat {
-    Quat::from_xyzw(tilt[0], 0.0, tilt[1], tilt[2])
+#[cfg(test)]
+pub(crate) fn tilt_quat(tilt: [f32; 3]) -> glam::Quat {
+    glam::Quat::from_xyzw(tilt[0], 0.0, tilt[1], tilt[2])
 }
 
 #[cfg(test)]
