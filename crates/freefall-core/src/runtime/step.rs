@@ -74,6 +74,7 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
     // Zeroed once per chunk, reused by every batch.
     let mut scratch = Scratch {
         positions: [Vec3::ZERO; BATCH],
+        takes: [false; BATCH],
         wind: [WindSample::default(); BATCH],
         fresh: [WindHold::STALE; BATCH],
         lanes: Lanes::default(),
@@ -102,6 +103,8 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
 struct Scratch {
     /// Positions of the petals due a wind sample (pass 1).
     positions: [Vec3; BATCH],
+    /// Per slot of the batch: whether it is airborne and due a sample (pass 1).
+    takes: [bool; BATCH],
     /// Their samples.
     wind: [WindSample; BATCH],
     /// The holds made from them, in the same order.
@@ -219,6 +222,7 @@ impl RefreshClock {
 fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>, scratch: &mut Scratch) {
     let Scratch {
         positions,
+        takes,
         wind,
         fresh,
         lanes,
@@ -230,10 +234,18 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>, scratch: &mut Scratch) {
     // stalled on it).
     let mut due = 0;
     let mut clock = RefreshClock::new(step, b.first);
-    for ((&life, hold), inst) in b.phases.iter().zip(b.holds.iter()).zip(b.instances.iter()) {
+    let len = b.phases.len();
+    for (((&life, hold), inst), taken) in b
+        .phases
+        .iter()
+        .zip(b.holds.iter())
+        .zip(b.instances.iter())
+        .zip(takes[..len].iter_mut())
+    {
         let take = clock.tick(hold) & (life == phase::FALLING);
         positions[due.min(BATCH - 1)] = Vec3::from_array(inst.position);
         due += take as usize;
+        *taken = take;
     }
     let mut nonfinite = 0u64;
     if due > 0 {
@@ -256,20 +268,15 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>, scratch: &mut Scratch) {
     let library = step.library;
     let mut next_wind = 0;
     let mut m = 0;
-    let mut clock = RefreshClock::new(step, b.first);
-    for (i, ((((cursor, placement), life), hold), inst)) in b
-        .cursors
-        .iter_mut()
-        .zip(b.placements.iter_mut())
-        .zip(b.phases.iter_mut())
-        .zip(b.holds.iter_mut())
-        .zip(b.instances.iter_mut())
-        .enumerate()
-    {
-        let refresh_due = clock.tick(hold);
+    let (cursors, placements) = (&mut b.cursors[..len], &mut b.placements[..len]);
+    let (phases, holds) = (&mut b.phases[..len], &mut b.holds[..len]);
+    let (instances, takes) = (&mut b.instances[..len], &takes[..len]);
+    for i in 0..len {
+        let (cursor, placement, life) = (&mut cursors[i], &mut placements[i], &mut phases[i]);
+        let (hold, inst) = (&mut holds[i], &mut instances[i]);
         match *life {
             phase::FALLING => {
-                if refresh_due {
+                if takes[i] {
                     *hold = fresh[next_wind];
                     next_wind += 1;
                 }
@@ -339,9 +346,7 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>, scratch: &mut Scratch) {
     // Pass 4: landing, flight-time limit, instance write.
     for k in 0..m {
         let i = lanes.slot[k] as usize;
-        let placement = &mut b.placements[i];
-        let life = &mut b.phases[i];
-        let inst = &mut b.instances[i];
+        let (placement, life, inst) = (&mut placements[i], &mut phases[i], &mut instances[i]);
         let mut position = Vec3::new(lanes.offset[0][k], lanes.offset[1][k], lanes.offset[2][k]);
         let mut rotation =
             Quat::from_xyzw(lanes.q[0][k], lanes.q[1][k], lanes.q[2][k], lanes.q[3][k]);

@@ -274,12 +274,20 @@ mod tests {
             .with_wind(Arc::clone(wind))
     }
 
+    /// Both wind layouts: a 32³ volume (the trilinear path) and a 64² plane (bilinear, log-law
+    /// scaling).
     #[test]
     fn kernel_matches_the_reference() {
+        for (layout, size) in [(FieldLayout::Volume, 32), (FieldLayout::Plane, 64)] {
+            compare_with_the_reference(layout, size);
+        }
+    }
+
+    fn compare_with_the_reference(layout: FieldLayout, size: usize) {
         let wind = Arc::new(
             WindField::generate(&WindFieldConfig {
-                layout: FieldLayout::Volume,
-                size: 32,
+                layout,
+                size,
                 spacing: 1.0,
                 mean_speed: 4.0,
                 reference_height: 2.0,
@@ -340,7 +348,7 @@ mod tests {
         }
         let excused = excused.iter().filter(|&&e| e).count();
         eprintln!(
-            "worst position {worst_position:.2e} m, rotation {worst_rotation:.2e} rad, \
+            "{layout:?}: worst position {worst_position:.2e} m, rotation {worst_rotation:.2e} rad, \
              {landed} landings, {faded_in_air} cut in the air, {excused} a frame apart"
         );
         assert!(worst_position <= POSITION_TOL, "{worst_position}");
