@@ -2,7 +2,11 @@
 //! the same criterion group so the ratios come from one run:
 //!
 //! - `runtime_step`: `PetalField::step(1/60 s)` — motion-table playback, wind displacement,
-//!   eq 5.11 orientation noise, landing/fade/recycling — in a spectral wind field;
+//!   eq 5.11 orientation noise, landing/fade/recycling — in a 256² spectral wind plane, the
+//!   thesis's own layout (§5.2: one 2D field scaled to each height by the log law, four
+//!   nodes per sample);
+//! - `runtime_step_volume`: the same in a 64³ spectral volume (eight nodes per sample, a
+//!   3 MB grid; what `runtime_step` used before issue 15);
 //! - `memcpy_instances`: copying the same number of 48-byte `Instance`s (read + write of
 //!   the output buffer: the memory-bandwidth floor), parallel like the others;
 //! - `apw_rk4`: one classic RK4 step per petal of the Andersen–Pesavento–Wang ODE at the same
@@ -44,7 +48,7 @@ fn sizes() -> Vec<usize> {
 }
 
 /// A field of `n` petals in steady state: a 40 × 20 × 40 m box of release points up to 25 m,
-/// a spawn rate that refills any free slot at once, a 3D spectral wind of 4 m/s at 2 m.
+/// a spawn rate that refills any free slot at once, in `wind`.
 fn runtime_field(n: usize, wind: &Arc<WindField>) -> PetalField {
     let area = EmitterArea::Box {
         min: Vec3::new(-20.0, 5.0, -20.0),
@@ -67,10 +71,15 @@ fn runtime_field(n: usize, wind: &Arc<WindField>) -> PetalField {
     field
 }
 
-fn wind_config() -> WindConfig {
+/// The bench's wind: 4 m/s at 2 m over open grass on a 1 m grid, as a 256² plane (256 m
+/// period, 786 KB) or a 64³ volume (64 m, 3.1 MB).
+fn wind_config(layout: FieldLayout) -> WindConfig {
     WindConfig {
-        layout: FieldLayout::Volume,
-        size: 64,
+        layout,
+        size: match layout {
+            FieldLayout::Plane => 256,
+            FieldLayout::Volume => 64,
+        },
         spacing: 1.0,
         mean_speed: 4.0,
         reference_height: 2.0,
@@ -281,7 +290,9 @@ fn check_curl_noise() {
 fn frame(c: &mut Criterion) {
     check_curl_noise();
     let quick = std::env::var("FREEFALL_BENCH_QUICK").is_ok_and(|v| v != "0");
-    let wind = Arc::new(WindField::generate(&wind_config()).expect("valid wind"));
+    let plane = Arc::new(WindField::generate(&wind_config(FieldLayout::Plane)).expect("valid wind"));
+    let volume =
+        Arc::new(WindField::generate(&wind_config(FieldLayout::Volume)).expect("valid wind"));
     let mut group = c.benchmark_group("frame");
     if quick {
         group
@@ -297,14 +308,15 @@ fn frame(c: &mut Criterion) {
     for n in sizes() {
         group.throughput(Throughput::Elements(n as u64));
 
-        let mut field = runtime_field(n, &wind);
-        group.bench_with_input(BenchmarkId::new("runtime_step", n), &n, |b, _| {
-            b.iter(|| {
-                field.step(DT).unwrap();
-                black_box(field.instances().as_ptr());
-            })
-        });
-        drop(field);
+        for (name, wind) in [("runtime_step", &plane), ("runtime_step_volume", &volume)] {
+            let mut field = runtime_field(n, wind);
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| {
+                    field.step(DT).unwrap();
+                    black_box(field.instances().as_ptr());
+                })
+            });
+        }
 
         let source = vec![Instance::default(); n];
         let mut target = vec![Instance::default(); n];
