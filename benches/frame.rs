@@ -290,7 +290,8 @@ fn check_curl_noise() {
 fn frame(c: &mut Criterion) {
     check_curl_noise();
     let quick = std::env::var("FREEFALL_BENCH_QUICK").is_ok_and(|v| v != "0");
-    let plane = Arc::new(WindField::generate(&wind_config(FieldLayout::Plane)).expect("valid wind"));
+    let plane =
+        Arc::new(WindField::generate(&wind_config(FieldLayout::Plane)).expect("valid wind"));
     let volume =
         Arc::new(WindField::generate(&wind_config(FieldLayout::Volume)).expect("valid wind"));
     let mut group = c.benchmark_group("frame");

@@ -354,7 +354,10 @@ mod tests {
         assert!(worst_position <= POSITION_TOL, "{worst_position}");
         assert!(worst_rotation <= ROTATION_TOL, "{worst_rotation}");
         // The comparison covered every path: landings, in-air cuts, and few excuses.
-        assert!(landed > n / 2 && faded_in_air > 10, "{landed} {faded_in_air}");
+        assert!(
+            landed > n / 2 && faded_in_air > 10,
+            "{landed} {faded_in_air}"
+        );
         assert!(excused < n / 100, "{excused} of {n} landed a frame apart");
         // The tolerances are not vacuous: the tilt alone moves rotations by far more.
         let tilt = Quat::from_rotation_x(ROTATION_TOL as f32 * 10.0);
