@@ -311,8 +311,8 @@ mod tests {
         for frame in 0..600 {
             fast_pool.install(|| fast.step(1.0 / 60.0)).unwrap();
             slow_pool.install(|| slow.step(1.0 / 60.0)).unwrap();
-            for slot in 0..n {
-                if excused[slot] {
+            for (slot, excuse) in excused.iter_mut().enumerate() {
+                if *excuse {
                     continue;
                 }
                 let (a, b) = (&fast.instances()[slot], &slow.instances()[slot]);
@@ -327,7 +327,7 @@ mod tests {
                         airborne_y <= GROUND_BAND,
                         "frame {frame} slot {slot}: phases {pa} vs {pb} at y = {airborne_y}"
                     );
-                    excused[slot] = true;
+                    *excuse = true;
                     continue;
                 }
                 if pa == super::phase::RESTING && fast.placements[slot].timer == 0.0 {
