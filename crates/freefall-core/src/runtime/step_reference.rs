@@ -359,7 +359,7 @@ mod tests {
             "{landed} {faded_in_air}"
         );
         assert!(excused < n / 100, "{excused} of {n} landed a frame apart");
-        // The tolerances are not vacuous: the tilt alone moves rotations by far more.
+        // `angle` resolves the bound: a rotation ten times the bound reads as more than it.
         let tilt = Quat::from_rotation_x(ROTATION_TOL as f32 * 10.0);
         assert!(angle(tilt.to_array(), Quat::IDENTITY.to_array()) > ROTATION_TOL);
     }
