@@ -39,6 +39,8 @@ mod rng;
 mod snapshot;
 mod state;
 mod step;
+#[cfg(test)]
+mod step_reference;
 mod surroundings;
 mod synthesized;
 mod tilt;
