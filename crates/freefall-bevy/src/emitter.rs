@@ -1,0 +1,115 @@
+//! Emitters as components: an area that follows its entity.
+
+use bevy::ecs::component::Component;
+use bevy::math::Vec3;
+use bevy::transform::components::Transform;
+use freefall::core::runtime::{EmitterArea, EmitterConfig, PetalKindId};
+
+use crate::convert::to_ff;
+
+/// Where an emitter releases petals, relative to its entity's translation (metres).
+///
+/// The runtime's areas are horizontal disks and axis-aligned boxes, so the entity's rotation
+/// and scale are not applied; only its world translation moves the area.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EmitterShape {
+    /// A horizontal disk of this radius (≥ 0) centred on the entity.
+    Disk {
+        /// Radius, m.
+        radius: f32,
+    },
+    /// An axis-aligned box centred on the entity.
+    Box {
+        /// Half the box's size along x, y and z, m (≥ 0).
+        half_extents: Vec3,
+    },
+}
+
+impl EmitterShape {
+    /// The world-space area for an entity at `at`.
+    pub(crate) fn area_at(&self, at: Vec3) -> EmitterArea {
+        match *self {
+            EmitterShape::Disk { radius } => EmitterArea::Disk {
+                center: to_ff(at),
+                radius,
+            },
+            EmitterShape::Box { half_extents } => EmitterArea::Box {
+                min: to_ff(at - half_extents),
+                max: to_ff(at + half_extents),
+            },
+        }
+    }
+}
+
+/// A petal emitter: spawn it on an entity with a `Transform` and the plugin adds it to the
+/// [`crate::PetalStorm`] (its slots are added to the field, its petals get entities), then
+/// moves its area with the entity's `GlobalTransform` every frame (the transform of the
+/// previous frame's propagation: one frame behind a parent that moves).
+///
+/// Changing `rate`, `soft_cap` or raising `budget` takes effect at the next frame;
+/// `mix` and `size_jitter` are read when the emitter is added. Despawning the entity
+/// stops its spawning; its petals already released fall and fade as usual.
+#[derive(Component, Clone, Debug, PartialEq)]
+#[require(Transform)]
+pub struct PetalEmitter {
+    /// Release area around the entity.
+    pub shape: EmitterShape,
+    /// New petals per second (finite, ≥ 0).
+    pub rate: f32,
+    /// Most petals of this emitter alive at once: its slots in the field (≥ 1).
+    pub budget: usize,
+    /// `(kind, weight)` pairs: each petal's kind is drawn with probability proportional to
+    /// its weight (kinds from [`crate::StormBuilder::add_kind`]).
+    pub mix: Vec<(PetalKindId, f32)>,
+    /// Relative size spread j: each petal's size factor is uniform in [1 − j, 1 + j].
+    pub size_jitter: f32,
+    /// Steady spawning pauses while this many of its petals are alive; bursts may go past
+    /// it up to the budget. `None`: the whole budget.
+    pub soft_cap: Option<usize>,
+}
+
+impl PetalEmitter {
+    /// An emitter of one kind over a horizontal disk, ±15 % size spread, no soft cap.
+    pub fn disk(radius: f32, rate: f32, budget: usize, kind: PetalKindId) -> Self {
+        PetalEmitter {
+            shape: EmitterShape::Disk { radius },
+            rate,
+            budget,
+            mix: vec![(kind, 1.0)],
+            size_jitter: 0.15,
+            soft_cap: None,
+        }
+    }
+
+    /// An emitter of one kind over an axis-aligned box (`half_extents`, m).
+    pub fn cuboid(half_extents: Vec3, rate: f32, budget: usize, kind: PetalKindId) -> Self {
+        PetalEmitter {
+            shape: EmitterShape::Box { half_extents },
+            ..PetalEmitter::disk(0.0, rate, budget, kind)
+        }
+    }
+
+    /// The same emitter drawing its kinds from `mix` (`(kind, weight)` pairs).
+    pub fn with_mix(mut self, mix: Vec<(PetalKindId, f32)>) -> Self {
+        self.mix = mix;
+        self
+    }
+
+    /// The same emitter with a soft cap.
+    pub fn with_soft_cap(mut self, cap: usize) -> Self {
+        self.soft_cap = Some(cap);
+        self
+    }
+
+    /// The runtime's emitter config for an entity at `at` (world translation).
+    pub(crate) fn config_at(&self, at: Vec3) -> EmitterConfig {
+        EmitterConfig {
+            area: self.shape.area_at(at),
+            spawn_rate: self.rate,
+            budget: self.budget,
+            mix: self.mix.clone(),
+            size_jitter: self.size_jitter,
+            soft_cap: self.soft_cap,
+        }
+    }
+}

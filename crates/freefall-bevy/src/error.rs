@@ -1,0 +1,36 @@
+//! The plugin's error type.
+
+use freefall::core::runtime::RuntimeError;
+use freefall::core::synthesis::SynthesisError;
+use freefall::core::wind::WindError;
+
+/// What can go wrong building or driving a [`crate::PetalStorm`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StormError {
+    /// The runtime refused a configuration, a burst or a kill.
+    #[error(transparent)]
+    Runtime(#[from] RuntimeError),
+    /// A wind configuration could not be built.
+    #[error(transparent)]
+    Wind(#[from] WindError),
+    /// A petal kind's falls could not be synthesized.
+    #[error(transparent)]
+    Synthesis(#[from] SynthesisError),
+    /// A number given in Bevy's types was out of range.
+    #[error("{name} = {value} is invalid: expected {expected}")]
+    InvalidParameter {
+        /// Which parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// A [`crate::BurstPetals`] named an entity that has no registered [`crate::PetalEmitter`].
+    #[error("entity {0} is not a petal emitter of the storm")]
+    UnknownEmitter(bevy::ecs::entity::Entity),
+    /// The storm has no field yet: no [`crate::PetalEmitter`] has been spawned.
+    #[error("the storm has no emitter yet")]
+    NoField,
+}

@@ -1,0 +1,67 @@
+//! freefall in Bevy: petals, leaves and confetti that fall the way real light objects do
+//! (flutter, tumble, helix), carried by a spectral wind, drawn by Bevy's own renderer.
+//!
+//! Add [`FreefallPlugin`], insert a [`PetalStorm`] resource (its petal kinds and wind,
+//! built with [`StormBuilder`]) and spawn entities with a [`PetalEmitter`]: each emitter
+//! releases petals over an area that follows the entity's `GlobalTransform`. Every frame
+//! the plugin steps the field with Bevy's virtual [`Time`](bevy::time::Time) (a paused clock
+//! gives dt = 0 and the petals stand still), applies the [`BurstPetals`] and [`KillPetal`]
+//! messages, and moves one entity per petal slot that shares its kind's mesh and
+//! `StandardMaterial`, so petals get the scene's lights, shadows and batching.
+//!
+//! Only Bevy's types appear in this API (`Vec3`, `Color`, `Transform`, `Entity`); the
+//! conversion to freefall's own glam happens inside, so a game never sees two glam
+//! versions. The freefall crate itself is re-exported as [`freefall`] for its presets,
+//! bodies and wind configurations (plain numbers, no vector types).
+//!
+//! The runtime's ground colliders are not wired in yet: petals land on the plane y = 0.
+//!
+//! ```
+//! use bevy::prelude::*;
+//! use freefall_bevy::freefall::core::synthesis::Preset;
+//! use freefall_bevy::{FreefallPlugin, PetalEmitter, PetalKindSpec, PetalStorm, StormBuilder, Wind};
+//!
+//! let mut builder = StormBuilder::new(7);
+//! let pink = Color::linear_rgb(1.0, 0.6, 0.7);
+//! let petal = builder.add_kind(&PetalKindSpec { falls: 2, ..PetalKindSpec::new(Preset::petal(), pink) })?;
+//! let storm = builder.wind(Wind::Uniform { velocity: Vec3::new(1.0, 0.0, 0.0) }).build()?;
+//!
+//! let mut app = App::new();
+//! // Simulation only here (no renderer in a doc test); `FreefallPlugin::default()` also
+//! // draws the petals.
+//! app.add_plugins((MinimalPlugins, TransformPlugin, FreefallPlugin::simulation_only()))
+//!     .insert_resource(storm);
+//! app.finish();
+//! app.cleanup();
+//! app.world_mut().spawn((
+//!     PetalEmitter::disk(1.0, 100.0, 200, petal),
+//!     Transform::from_xyz(0.0, 3.0, 0.0),
+//! ));
+//! for _ in 0..30 {
+//!     app.update();
+//! }
+//! let storm = app.world().resource::<PetalStorm>();
+//! assert_eq!(storm.capacity(), 200);
+//! # Ok::<(), freefall_bevy::StormError>(())
+//! ```
+
+#![deny(unsafe_code)]
+
+mod convert;
+mod emitter;
+mod error;
+mod plugin;
+mod render;
+mod storm;
+mod wind;
+
+pub use emitter::{EmitterShape, PetalEmitter};
+pub use error::StormError;
+pub use plugin::{BurstPetals, FreefallPlugin, FreefallSystems, KillPetal};
+pub use render::{PetalAssets, PetalSlot};
+pub use storm::{PetalKindSpec, PetalStorm, StormBuilder};
+pub use wind::Wind;
+
+/// The freefall crate this plugin is built on (presets, bodies, wind configurations, the
+/// raw [`PetalField`](freefall::core::runtime::PetalField) behind [`PetalStorm::field`]).
+pub use freefall;

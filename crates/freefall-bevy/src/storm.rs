@@ -1,0 +1,407 @@
+//! The storm resource: the petal kinds, the wind and (once an emitter exists) the field.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use bevy::color::{Color, ColorToComponents};
+use bevy::ecs::entity::Entity;
+use bevy::ecs::resource::Resource;
+use bevy::math::Vec3;
+use freefall::core::runtime::{
+    Burst, FieldConfig, MeshOutline, MotionLibrary, PetalField, PetalKindId, Phase, Removal,
+    SynthesizedFalls,
+};
+use freefall::core::synthesis::{Preset, Synthesizer};
+use freefall::core::wind::WindSource;
+use freefall::db::Database;
+
+use crate::convert::{from_ff, to_ff};
+use crate::emitter::{EmitterShape, PetalEmitter};
+use crate::error::StormError;
+use crate::wind::Wind;
+
+/// One kind of falling object for [`StormBuilder::add_kind`]: a synthesis preset (one of
+/// freefall's presets, or [`Preset::custom`] for any thin body in any fluid), its colour
+/// and how many different falls to synthesize for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PetalKindSpec {
+    /// Body, fluid and Markov chain of the falls.
+    pub preset: Preset,
+    /// Base colour of its material.
+    pub color: Color,
+    /// Number of distinct falls in its pool (≥ 1; each petal plays one, so a dozen look
+    /// varied; each costs a few milliseconds to synthesize at start-up).
+    pub falls: usize,
+    /// Height the falls are synthesized from, m (> 0): at least the highest emitter's, so a
+    /// fall is not played past its end (it then loops seamlessly).
+    pub release_height: f32,
+    /// Seed of the first fall (the others use the next seeds).
+    pub seed: u64,
+}
+
+impl PetalKindSpec {
+    /// A kind of `preset` in `color`: 12 falls from 6 m, seed 0.
+    pub fn new(preset: Preset, color: Color) -> Self {
+        PetalKindSpec {
+            preset,
+            color,
+            falls: 12,
+            release_height: 6.0,
+            seed: 0,
+        }
+    }
+}
+
+/// Builds a [`PetalStorm`]: petal kinds, wind, seed and timings.
+#[derive(Debug)]
+pub struct StormBuilder {
+    config: FieldConfig,
+    motions: Option<MotionLibrary>,
+    outlines: Vec<MeshOutline>,
+    wind: Wind,
+}
+
+impl StormBuilder {
+    /// An empty storm (no kinds yet, still air) whose random draws all derive from `seed`,
+    /// with the runtime's default timings (rest 2 s on the ground, fade 1 s, fixed
+    /// sub-steps of 1/60 s).
+    pub fn new(seed: u64) -> Self {
+        StormBuilder {
+            config: FieldConfig::new(seed, Vec::new()),
+            motions: None,
+            outlines: Vec::new(),
+            wind: Wind::Still,
+        }
+    }
+
+    /// Synthesizes `spec.falls` falls of `spec.preset` over the built-in segment database
+    /// and adds them as a kind; returns its id for [`PetalEmitter::mix`] and
+    /// [`crate::BurstPetals::kind`]. Takes a few milliseconds per fall (plus about 0.1 s
+    /// once per process to build the database).
+    ///
+    /// # Errors
+    /// [`StormError::InvalidParameter`] for a release height that is not finite and > 0,
+    /// and the runtime's or synthesizer's errors ([`StormError::Runtime`]).
+    pub fn add_kind(&mut self, spec: &PetalKindSpec) -> Result<PetalKindId, StormError> {
+        if !(spec.release_height.is_finite() && spec.release_height > 0.0) {
+            return Err(StormError::InvalidParameter {
+                name: "release_height",
+                value: f64::from(spec.release_height),
+                expected: "finite and > 0 m",
+            });
+        }
+        let synth = Synthesizer::new(Database::builtin().segment_set());
+        let falls = SynthesizedFalls {
+            tint: spec.color.to_linear().to_f32_array(),
+            count: spec.falls,
+            release_height: f64::from(spec.release_height),
+            seed: spec.seed,
+        };
+        let motions = match &mut self.motions {
+            Some(m) => m,
+            // Pose tables at 60 Hz: one sample per frame of a 60 fps game.
+            None => self.motions.insert(MotionLibrary::new(60.0)?),
+        };
+        let id = motions.add_synthesized(&synth, &spec.preset, &falls)?;
+        self.outlines.push(MeshOutline::of(&spec.preset.body.shape()));
+        Ok(id)
+    }
+
+    /// The wind (default [`Wind::Still`]).
+    pub fn wind(mut self, wind: Wind) -> Self {
+        self.wind = wind;
+        self
+    }
+
+    /// Seconds a landed petal lies at full opacity before it fades (≥ 0), and seconds it
+    /// takes to fade (> 0); checked by [`StormBuilder::build`].
+    pub fn ground_timings(mut self, rest: f32, fade: f32) -> Self {
+        self.config.rest_duration = rest;
+        self.config.fade_duration = fade;
+        self
+    }
+
+    /// The storm, ready to insert as a resource. Its field is created when the first
+    /// [`PetalEmitter`] is spawned.
+    ///
+    /// # Errors
+    /// [`StormError::Wind`] if the wind cannot be built, [`StormError::Runtime`] for timings
+    /// out of range or a storm without kinds.
+    pub fn build(mut self) -> Result<PetalStorm, StormError> {
+        let wind = self.wind.build()?;
+        if wind.gust_rms > 0.0 {
+            self.config.orientation_noise.reference_speed = wind.gust_rms;
+        }
+        let Some(motions) = self.motions else {
+            return Err(StormError::InvalidParameter {
+                name: "kinds",
+                value: 0.0,
+                expected: "at least one petal kind (StormBuilder::add_kind)",
+            });
+        };
+        // The timings are checked now rather than at the first spawn.
+        self.config.petal_lifetime(0.0)?;
+        Ok(PetalStorm {
+            config: self.config,
+            kinds: motions
+                .kinds()
+                .iter()
+                .zip(&self.outlines)
+                .map(|(k, &outline)| KindLook {
+                    outline,
+                    aspect: k.aspect(),
+                    color: Color::LinearRgba(bevy::color::LinearRgba::from_f32_array(k.tint)),
+                })
+                .collect(),
+            motions: Some(motions),
+            field: None,
+            wind: wind.source,
+            emitters: HashMap::new(),
+            errors: 0,
+            last_error: None,
+        })
+    }
+}
+
+/// How a kind is drawn: its mesh outline, width over length and colour.
+#[derive(Clone, Debug)]
+pub(crate) struct KindLook {
+    pub(crate) outline: MeshOutline,
+    pub(crate) aspect: f32,
+    pub(crate) color: Color,
+}
+
+/// The petal storm of a scene: its kinds, its wind and its field of petals. Build one with
+/// [`StormBuilder`] and insert it as a resource; [`crate::FreefallPlugin`] steps it.
+#[derive(Resource)]
+pub struct PetalStorm {
+    config: FieldConfig,
+    /// The kinds until the field is created from them.
+    motions: Option<MotionLibrary>,
+    kinds: Vec<KindLook>,
+    field: Option<PetalField>,
+    wind: Arc<dyn WindSource>,
+    emitters: HashMap<Entity, usize>,
+    errors: u64,
+    last_error: Option<StormError>,
+}
+
+impl PetalStorm {
+    /// The runtime field, once the first emitter was added (for its queries and
+    /// snapshots; its vectors are freefall's glam, see [`crate::freefall`]).
+    pub fn field(&self) -> Option<&PetalField> {
+        self.field.as_ref()
+    }
+
+    /// Number of petal slots: the sum of the emitters' budgets.
+    pub fn capacity(&self) -> usize {
+        self.field.as_ref().map_or(0, PetalField::capacity)
+    }
+
+    /// Petals alive (airborne, resting or fading).
+    pub fn alive(&self) -> usize {
+        self.field.as_ref().map_or(0, PetalField::alive)
+    }
+
+    /// Petals in the air.
+    pub fn airborne(&self) -> usize {
+        self.field.as_ref().map_or(0, PetalField::airborne)
+    }
+
+    /// Field time, seconds (the sum of the frames' dt, less under one sub-step).
+    pub fn time(&self) -> f64 {
+        self.field.as_ref().map_or(0.0, PetalField::time)
+    }
+
+    /// The phase of every slot in slot order (empty before the first emitter).
+    pub fn phases(&self) -> impl Iterator<Item = Phase> + '_ {
+        let n = self.capacity();
+        (0..n).map(move |slot| {
+            self.field
+                .as_ref()
+                .and_then(|f| f.phase(slot).ok())
+                .unwrap_or(Phase::Free)
+        })
+    }
+
+    /// World position of each slot's petal (slot order; free slots are hidden and hold an
+    /// arbitrary position), metres.
+    pub fn positions(&self) -> impl Iterator<Item = Vec3> + '_ {
+        self.field
+            .iter()
+            .flat_map(|f| f.instances())
+            .map(|i| Vec3::from_array(i.position))
+    }
+
+    /// The airborne petal nearest to `point` within `reach` metres, as `(slot, position)`.
+    ///
+    /// # Errors
+    /// [`StormError::Runtime`] for a point that is not finite or a negative reach.
+    pub fn nearest_airborne(
+        &self,
+        point: Vec3,
+        reach: f32,
+    ) -> Result<Option<(usize, Vec3)>, StormError> {
+        let Some(field) = &self.field else {
+            return Ok(None);
+        };
+        Ok(field
+            .nearest_airborne(to_ff(point), reach)?
+            .map(|(slot, p)| (slot, from_ff(p))))
+    }
+
+    /// The emitter index of `entity` in the field (slot ranges, [`PetalField::emitter_slots`]).
+    pub fn emitter_index(&self, entity: Entity) -> Option<usize> {
+        self.emitters.get(&entity).copied()
+    }
+
+    /// Replaces the wind (from the next step on; petals keep the drift they have).
+    ///
+    /// # Errors
+    /// [`StormError::Wind`] / [`StormError::InvalidParameter`] if it cannot be built; the
+    /// storm keeps its wind then.
+    pub fn set_wind(&mut self, wind: &Wind) -> Result<(), StormError> {
+        let built = wind.build()?;
+        self.wind = built.source;
+        if let Some(field) = &mut self.field {
+            field.set_shared_wind(self.wind.clone());
+        }
+        Ok(())
+    }
+
+    /// How many frames' bursts, kills or emitter changes were refused so far (each is also
+    /// logged as a warning).
+    pub fn error_count(&self) -> u64 {
+        self.errors
+    }
+
+    /// The latest refused operation's error, taken (so the next call sees only newer ones).
+    pub fn take_error(&mut self) -> Option<StormError> {
+        self.last_error.take()
+    }
+
+    pub(crate) fn kinds(&self) -> &[KindLook] {
+        &self.kinds
+    }
+
+    /// Records an error of a system (no system can return one to the game).
+    pub(crate) fn report(&mut self, error: StormError) {
+        bevy::log::warn!("freefall: {error}");
+        self.errors += 1;
+        self.last_error = Some(error);
+    }
+
+    /// Adds (or creates the field with) the emitter of `entity` at world position `at`.
+    pub(crate) fn add_emitter(
+        &mut self,
+        entity: Entity,
+        emitter: &PetalEmitter,
+        at: Vec3,
+    ) -> Result<usize, StormError> {
+        let config = emitter.config_at(at);
+        let index = match (&mut self.field, self.motions.take()) {
+            (Some(field), _) => field.add_emitter(config)?,
+            (None, Some(motions)) => {
+                let mut field_config = self.config.clone();
+                field_config.emitters = vec![config];
+                match PetalField::new(field_config, motions.clone()) {
+                    Ok(field) => {
+                        let mut field = field;
+                        field.set_shared_wind(self.wind.clone());
+                        self.field = Some(field);
+                        0
+                    }
+                    Err(e) => {
+                        self.motions = Some(motions);
+                        return Err(e.into());
+                    }
+                }
+            }
+            (None, None) => return Err(StormError::NoField),
+        };
+        self.emitters.insert(entity, index);
+        Ok(index)
+    }
+
+    /// Applies a changed emitter component: area, rate, soft cap, a larger budget.
+    pub(crate) fn update_emitter(
+        &mut self,
+        index: usize,
+        emitter: &PetalEmitter,
+        at: Vec3,
+    ) -> Result<(), StormError> {
+        let field = self.field.as_mut().ok_or(StormError::NoField)?;
+        field.set_area(index, emitter.shape.area_at(at))?;
+        field.set_spawn_rate(index, emitter.rate)?;
+        field.set_soft_cap(index, emitter.soft_cap)?;
+        let slots = field.emitter_slots(index)?.len();
+        if emitter.budget > slots {
+            field.grow_budget(index, emitter.budget)?;
+        }
+        Ok(())
+    }
+
+    /// Moves an emitter's area only.
+    pub(crate) fn move_emitter(
+        &mut self,
+        index: usize,
+        shape: &EmitterShape,
+        at: Vec3,
+    ) -> Result<(), StormError> {
+        let field = self.field.as_mut().ok_or(StormError::NoField)?;
+        field.set_area(index, shape.area_at(at))?;
+        Ok(())
+    }
+
+    /// Stops the spawning of a removed emitter entity.
+    pub(crate) fn retire_emitter(&mut self, entity: Entity) -> Result<(), StormError> {
+        if let (Some(index), Some(field)) = (self.emitters.remove(&entity), &mut self.field) {
+            field.set_spawn_rate(index, 0.0)?;
+        }
+        Ok(())
+    }
+
+    /// Releases a burst from the emitter of `entity`; returns the number released.
+    pub(crate) fn burst(
+        &mut self,
+        entity: Entity,
+        burst: &crate::plugin::BurstPetals,
+    ) -> Result<usize, StormError> {
+        let index = self
+            .emitter_index(entity)
+            .ok_or(StormError::UnknownEmitter(entity))?;
+        let field = self.field.as_mut().ok_or(StormError::NoField)?;
+        if !burst.velocity.is_finite() {
+            return Err(StormError::InvalidParameter {
+                name: "velocity",
+                value: f64::NAN,
+                expected: "a finite velocity, m/s",
+            });
+        }
+        let mut b = Burst::in_area(burst.shape.area_at(burst.center), burst.count)
+            .with_velocity(to_ff(burst.velocity));
+        if let Some(kind) = burst.kind {
+            b = b.with_kind(kind);
+        }
+        Ok(field.burst(index, &b)?)
+    }
+
+    /// Removes the petal of `slot`.
+    pub(crate) fn kill(&mut self, slot: usize, fade: bool) -> Result<bool, StormError> {
+        let field = self.field.as_mut().ok_or(StormError::NoField)?;
+        let how = if fade {
+            Removal::Fade
+        } else {
+            Removal::Immediate
+        };
+        Ok(field.kill(slot, how)?)
+    }
+
+    /// Steps the field by `dt` seconds (0 before the first emitter).
+    pub(crate) fn step(&mut self, dt: f32) -> Result<(), StormError> {
+        if let Some(field) = &mut self.field {
+            field.step(dt)?;
+        }
+        Ok(())
+    }
+}
