@@ -1,10 +1,10 @@
 //! The plugin: messages, system sets and the systems that drive a [`PetalStorm`].
 
 use bevy::app::{App, Plugin, PostUpdate};
-use bevy::ecs::entity::Entity;
-use bevy::ecs::message::{Message, MessageReader};
 use bevy::ecs::change_detection::{DetectChanges, Ref};
+use bevy::ecs::entity::Entity;
 use bevy::ecs::lifecycle::RemovedComponents;
+use bevy::ecs::message::{Message, MessageReader};
 use bevy::ecs::schedule::{IntoScheduleConfigs, SystemSet};
 use bevy::ecs::system::{Query, Res, ResMut};
 use bevy::math::Vec3;
@@ -149,9 +149,7 @@ fn sync_emitters(
         let at_world = at.translation();
         let result = match storm.emitter_index(entity) {
             None => storm.add_emitter(entity, &emitter, at_world).map(|_| ()),
-            Some(index) if emitter.is_changed() => {
-                storm.update_emitter(index, &emitter, at_world)
-            }
+            Some(index) if emitter.is_changed() => storm.update_emitter(index, &emitter, at_world),
             Some(index) if at.is_changed() => storm.move_emitter(index, &emitter.shape, at_world),
             Some(_) => Ok(()),
         };

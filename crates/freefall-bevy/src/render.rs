@@ -4,6 +4,7 @@
 
 use bevy::app::{App, PostUpdate};
 use bevy::asset::{Assets, Handle, RenderAssetUsages};
+use bevy::camera::visibility::Visibility;
 use bevy::ecs::component::Component;
 use bevy::ecs::resource::Resource;
 use bevy::ecs::schedule::IntoScheduleConfigs;
@@ -13,7 +14,6 @@ use bevy::math::Vec3;
 use bevy::mesh::{Indices, Mesh, Mesh3d, PrimitiveTopology};
 use bevy::pbr::{MeshMaterial3d, StandardMaterial};
 use bevy::render::render_resource::Face;
-use bevy::camera::visibility::Visibility;
 use bevy::transform::components::Transform;
 use freefall::core::runtime::{Instance, PetalMesh};
 
@@ -142,7 +142,7 @@ fn spawn_petal_entities(
 fn petal_transform(instance: &Instance) -> Option<Transform> {
     let t = instance.to_transform();
     let size = t.scale * t.fade;
-    if !(size > 0.0) {
+    if size.is_nan() || size <= 0.0 {
         return None;
     }
     Some(Transform {
@@ -169,9 +169,8 @@ fn write_petal_transforms(
         return;
     };
     let (instances, kinds) = (field.instances(), field.slot_kinds());
-    petals
-        .par_iter_mut()
-        .for_each(|(mut slot, mut transform, mut visibility, mut mesh, mut material)| {
+    petals.par_iter_mut().for_each(
+        |(mut slot, mut transform, mut visibility, mut mesh, mut material)| {
             let (Some(instance), Some(&kind)) = (instances.get(slot.slot), kinds.get(slot.slot))
             else {
                 return;
@@ -201,7 +200,8 @@ fn write_petal_transforms(
                     }
                 }
             }
-        });
+        },
+    );
 }
 
 #[cfg(test)]

@@ -103,7 +103,8 @@ impl StormBuilder {
             None => self.motions.insert(MotionLibrary::new(60.0)?),
         };
         let id = motions.add_synthesized(&synth, &spec.preset, &falls)?;
-        self.outlines.push(MeshOutline::of(&spec.preset.body.shape()));
+        self.outlines
+            .push(MeshOutline::of(&spec.preset.body.shape()));
         Ok(id)
     }
 
