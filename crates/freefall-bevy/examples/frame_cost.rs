@@ -58,7 +58,9 @@ fn app_for(petals: usize) -> Result<App, Box<dyn std::error::Error>> {
                 ..default()
             })
             .disable::<WinitPlugin>()
-            .disable::<PipelinedRenderingPlugin>(),
+            .disable::<PipelinedRenderingPlugin>()
+            // One app per petal count; only one may install the global logger.
+            .disable::<bevy::log::LogPlugin>(),
     )
     .add_plugins(FreefallPlugin::default())
     .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
