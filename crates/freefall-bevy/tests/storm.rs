@@ -121,6 +121,40 @@ fn a_storm_without_kinds_is_an_error() {
 }
 
 #[test]
+fn a_custom_body_is_a_kind_and_bad_heights_are_refused() {
+    use freefall_bevy::freefall::core::body::{Body, Fluid, Shape};
+    let card = Body::new(
+        Shape::Rectangle {
+            length: 0.09,
+            width: 0.05,
+        },
+        0.0003,
+        900.0,
+    )
+    .expect("a thin card");
+    let preset = Preset::custom(card, Fluid::AIR_20C, 2.0).expect("it falls in air");
+    let mut builder = StormBuilder::new(1);
+    let spec = PetalKindSpec {
+        falls: 1,
+        release_height: 2.0,
+        ..PetalKindSpec::new(preset, Color::WHITE)
+    };
+    assert_eq!(builder.add_kind(&spec).expect("custom kind"), 0);
+    let bad = PetalKindSpec {
+        release_height: f32::NAN,
+        ..spec
+    };
+    assert!(matches!(
+        builder.add_kind(&bad),
+        Err(StormError::InvalidParameter {
+            name: "release_height",
+            ..
+        })
+    ));
+    assert!(builder.build().is_ok());
+}
+
+#[test]
 fn paused_time_stands_still_without_errors() {
     let mut app = simulation_app(storm(3));
     app.world_mut().spawn((
