@@ -103,13 +103,12 @@ impl PetalEmitter {
 
     /// The runtime's emitter config for an entity at `at` (world translation).
     pub(crate) fn config_at(&self, at: Vec3) -> EmitterConfig {
-        EmitterConfig {
-            area: self.shape.area_at(at),
-            spawn_rate: self.rate,
-            budget: self.budget,
-            mix: self.mix.clone(),
-            size_jitter: self.size_jitter,
-            soft_cap: self.soft_cap,
-        }
+        // Built with `new` and then set, so fields the runtime adds later keep their defaults.
+        let kind = self.mix.first().map_or(0, |&(k, _)| k);
+        let mut config = EmitterConfig::new(self.shape.area_at(at), self.rate, self.budget, kind);
+        config.mix = self.mix.clone();
+        config.size_jitter = self.size_jitter;
+        config.soft_cap = self.soft_cap;
+        config
     }
 }
