@@ -4,7 +4,8 @@ use crate::camera::OrbitCamera;
 use crate::error::ViewerError;
 use crate::headless::HeadlessOptions;
 use crate::settings::{
-    FluidKind, ObjectSettings, ShapeKind, UpdatePath, ViewerSettings, MAX_PETALS, MAX_TRAILS,
+    ColliderKind, FluidKind, GroundKind, ObjectSettings, ShapeKind, UpdatePath, ViewerSettings,
+    MAX_PETALS, MAX_TRAILS,
 };
 use crate::viewer::ViewerOptions;
 use crate::windowed::{PresentChoice, WindowOptions};
@@ -133,6 +134,38 @@ pub struct Cli {
     /// Camera elevation, degrees (-5 to 85).
     #[arg(long, default_value_t = 6.9, value_parser = pitch_degrees, allow_hyphen_values = true)]
     pub camera_pitch: f64,
+    /// The ground: `flat` (y = 0) or `hills` (a rolling floor under the storm and hills of
+    /// up to 2.5 m around it). Hills need the CPU update.
+    #[arg(long, default_value = "flat", value_parser = ["flat", "hills"])]
+    pub ground: String,
+    /// A solid object petals rest on or slide off: `none`, `table` (a 2 m × 1.2 m top
+    /// 0.75 m above the ground, on four legs) or `sphere` (0.6 m radius). Needs the CPU
+    /// update.
+    #[arg(long, default_value = "none", value_parser = ["none", "table", "sphere"])]
+    pub collider: String,
+    /// Wrap the wind in the gust/calm envelope (spells of `--calm-seconds` and
+    /// `--gust-seconds` on average). Needs the CPU update.
+    #[arg(long)]
+    pub gusts: bool,
+    /// Mean length of a calm spell with `--gusts`, seconds.
+    #[arg(long, default_value_t = 12.0, value_parser = positive, allow_hyphen_values = true)]
+    pub calm_seconds: f64,
+    /// Mean length of a gust with `--gusts`, seconds.
+    #[arg(long, default_value_t = 4.0, value_parser = positive, allow_hyphen_values = true)]
+    pub gust_seconds: f64,
+    /// Factor on the mean wind during a gust with `--gusts` (0 to 10; the fluctuations scale
+    /// with it).
+    #[arg(long, default_value_t = 1.4, value_parser = gust_factor, allow_hyphen_values = true)]
+    pub gust_strength: f64,
+    /// Wind speed above which resting petals are picked up again, m/s (default: never).
+    /// Needs the CPU update.
+    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+    pub pickup_speed: Option<f64>,
+    /// Headless: fire a radial blast at the scene centre this many simulated seconds after
+    /// the first frame (resting petals rise only with `--pickup-speed`). Needs the CPU
+    /// update.
+    #[arg(long, requires = "headless", value_parser = non_negative, allow_hyphen_values = true)]
+    pub blast_at: Option<f64>,
     /// Motion-segment database file (default: the built-in database).
     #[arg(long)]
     pub db: Option<PathBuf>,
@@ -232,6 +265,15 @@ fn right_angle(s: &str) -> Result<f64, String> {
     }
 }
 
+fn gust_factor(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if (0.0..=10.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v:?} must lie in 0..=10"))
+    }
+}
+
 fn unit_interval(s: &str) -> Result<f64, String> {
     let v = number(s)?;
     if (0.0..=1.0).contains(&v) {
@@ -312,6 +354,21 @@ impl Cli {
         });
         s.scene.paused = self.paused;
         s.show_panel = !self.hide_panel;
+        let w = &mut s.world;
+        w.ground = GroundKind::ALL
+            .into_iter()
+            .find(|k| k.name() == self.ground)
+            .unwrap_or(GroundKind::Flat);
+        w.collider = ColliderKind::ALL
+            .into_iter()
+            .find(|k| k.name() == self.collider)
+            .unwrap_or(ColliderKind::None);
+        w.gusts = self.gusts;
+        w.calm_seconds = self.calm_seconds;
+        w.gust_seconds = self.gust_seconds;
+        w.gust_strength = self.gust_strength;
+        w.pickup_speed = self.pickup_speed;
+        w.blast_at = self.blast_at;
         Ok(s)
     }
 
@@ -474,6 +531,58 @@ mod tests {
         assert!(matches!(cli.settings(), Err(ViewerError::InvalidObject(_))));
         let cli = parse(&["--thickness", "0.5"]).unwrap();
         assert!(matches!(cli.settings(), Err(ViewerError::InvalidObject(_))));
+    }
+
+    #[test]
+    fn world_flags_reach_the_settings_and_bad_ones_are_refused() {
+        let s = parse(&[]).unwrap().settings().unwrap();
+        assert_eq!(s.world, crate::settings::WorldSettings::default());
+        assert!(!s.world.needs_cpu());
+        let s = parse(&[
+            "--headless",
+            "--ground",
+            "hills",
+            "--collider",
+            "table",
+            "--gusts",
+            "--calm-seconds",
+            "5",
+            "--gust-seconds",
+            "2",
+            "--gust-strength",
+            "2.5",
+            "--pickup-speed",
+            "3",
+            "--blast-at",
+            "0.5",
+        ])
+        .unwrap()
+        .settings()
+        .unwrap();
+        let w = &s.world;
+        assert_eq!(
+            (w.ground, w.collider, w.gusts),
+            (GroundKind::Hills, ColliderKind::Table, true)
+        );
+        assert_eq!(
+            (w.calm_seconds, w.gust_seconds, w.gust_strength),
+            (5.0, 2.0, 2.5)
+        );
+        assert_eq!((w.pickup_speed, w.blast_at), (Some(3.0), Some(0.5)));
+        assert!(w.needs_cpu());
+        for args in [
+            &["--ground", "mountains"][..],
+            &["--collider", "chair"],
+            &["--calm-seconds", "0"],
+            &["--gust-seconds", "-1"],
+            &["--gust-strength", "11"],
+            &["--pickup-speed", "0"],
+            &["--pickup-speed", "nan"],
+            &["--headless", "--blast-at", "-1"],
+            &["--blast-at", "1"],
+        ] {
+            assert!(parse(args).is_err(), "{args:?}");
+        }
     }
 
     #[test]

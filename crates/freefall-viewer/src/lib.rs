@@ -68,3 +68,4 @@ pub mod storm;
 pub mod storm_builder;
 pub mod viewer;
 pub mod windowed;
+pub mod world;

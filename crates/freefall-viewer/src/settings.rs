@@ -313,6 +313,113 @@ impl Default for SceneSettings {
     }
 }
 
+/// The ground the petals land on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GroundKind {
+    /// The level ground y = 0.
+    Flat,
+    /// A hilly heightfield ([`crate::world::hills`]): a gently rolling floor under the storm
+    /// and hills of a few metres around it.
+    Hills,
+}
+
+impl GroundKind {
+    /// All grounds, in panel order.
+    pub const ALL: [GroundKind; 2] = [GroundKind::Flat, GroundKind::Hills];
+
+    /// Lower-case name, as accepted by `--ground`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GroundKind::Flat => "flat",
+            GroundKind::Hills => "hills",
+        }
+    }
+}
+
+/// A solid object in the scene that petals rest on or slide off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColliderKind {
+    /// Nothing.
+    None,
+    /// A table: an oriented box top on four legs, standing on the ground
+    /// ([`crate::world::scene_colliders`]).
+    Table,
+    /// A ball resting on the ground.
+    Sphere,
+}
+
+impl ColliderKind {
+    /// All colliders, in panel order.
+    pub const ALL: [ColliderKind; 3] = [
+        ColliderKind::None,
+        ColliderKind::Table,
+        ColliderKind::Sphere,
+    ];
+
+    /// Lower-case name, as accepted by `--collider`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ColliderKind::None => "none",
+            ColliderKind::Table => "table",
+            ColliderKind::Sphere => "sphere",
+        }
+    }
+}
+
+/// The world around the petals: ground, collider, gust/calm envelope, pick-up and blasts
+/// (the core's `freefall_core::world` and `freefall_core::wind::{Gusty, LocalWind}`). Any
+/// of them but a flat ground and no gusts makes the storm run on the CPU path: the GPU
+/// update refuses them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldSettings {
+    /// The ground.
+    pub ground: GroundKind,
+    /// The collider.
+    pub collider: ColliderKind,
+    /// Wrap the wind in the gust/calm envelope.
+    pub gusts: bool,
+    /// Mean length of a calm spell, s (> 0).
+    pub calm_seconds: f64,
+    /// Mean length of a gust, s (> 0).
+    pub gust_seconds: f64,
+    /// Factor on the mean wind during a gust (≥ 0; the fluctuations scale with it).
+    pub gust_strength: f64,
+    /// Wind speed above which resting petals are picked up again, m/s; `None`: never.
+    pub pickup_speed: Option<f64>,
+    /// Headless: fire a radial blast at the scene centre this many simulated seconds after
+    /// the first frame.
+    pub blast_at: Option<f64>,
+}
+
+impl Default for WorldSettings {
+    /// Flat ground, no collider, no gusts (the core's default spell lengths and gust factor
+    /// ready for when they are switched on), no pick-up, no blast.
+    fn default() -> Self {
+        let gust = freefall_core::wind::GustConfig::default();
+        WorldSettings {
+            ground: GroundKind::Flat,
+            collider: ColliderKind::None,
+            gusts: false,
+            calm_seconds: gust.mean_calm,
+            gust_seconds: gust.mean_gust,
+            gust_strength: f64::from(gust.gust.mean),
+            pickup_speed: None,
+            blast_at: None,
+        }
+    }
+}
+
+impl WorldSettings {
+    /// True when the GPU update cannot run this world (anything but the default).
+    pub fn needs_cpu(&self) -> bool {
+        self.ground != GroundKind::Flat
+            || self.collider != ColliderKind::None
+            || self.gusts
+            || self.pickup_speed.is_some()
+            || self.blast_at.is_some()
+    }
+}
+
 /// All panel state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViewerSettings {
@@ -322,6 +429,8 @@ pub struct ViewerSettings {
     pub wind: WindSettings,
     /// The scene.
     pub scene: SceneSettings,
+    /// The world around the petals.
+    pub world: WorldSettings,
     /// Panel visible (H toggles it).
     pub show_panel: bool,
 }
@@ -332,6 +441,7 @@ impl Default for ViewerSettings {
             object: ObjectSettings::default(),
             wind: WindSettings::default(),
             scene: SceneSettings::default(),
+            world: WorldSettings::default(),
             show_panel: true,
         }
     }
@@ -339,7 +449,7 @@ impl Default for ViewerSettings {
 
 impl ViewerSettings {
     /// True when a change from `old` to `self` needs the simulation rebuilt (new body,
-    /// budget, seed, wind or emitter), as opposed to view-only changes and the spawn rate
+    /// budget, seed, wind, emitter or world), as opposed to view-only changes and the spawn rate
     /// (which a running field takes as it is).
     pub fn needs_rebuild(&self, old: &ViewerSettings) -> bool {
         let wind = |w: &WindSettings| {
@@ -359,6 +469,7 @@ impl ViewerSettings {
             || self.scene.emitter_radius != old.scene.emitter_radius
             || self.scene.prewarm != old.scene.prewarm
             || self.scene.update != old.scene.update
+            || self.world != old.world
     }
 }
 

@@ -15,6 +15,11 @@
 //! | emitter height, radius | an [`EmitterArea::Disk`] at that height, shifted upwind by half the expected drift so the storm stays in view |
 //! | seed | the field's seed; the wind plane's and the motions' seeds derive from it |
 //! | prewarm | [`PetalField::prewarm`] through one [`FieldConfig::petal_lifetime`] (fall, rest, fade) before the first frame |
+//! | ground | [`PetalField::set_ground`] with the hills' [`freefall_core::world::Heightfield`] ([`crate::world::hills`]); flat is the field's own y = 0 |
+//! | collider | [`PetalField::add_collider`] for each of [`crate::world::scene_colliders`] (a table: top and four legs; a sphere) |
+//! | gusts, calm / gust seconds, strength | the wind wrapped in a [`GustEnvelope`] ([`GustConfig`] `mean_calm`, `mean_gust`, gust factors `strength` on the mean and `strength` × 2/1.4 on the fluctuations, the core's default calm factors and ramp) |
+//! | pick-up speed | [`FieldConfig::pickup_speed`] |
+//! | B key, `--blast-at` | a [`RadialBlast`] in a [`LocalWind`] over the wind (CPU path only), triggered at field time |
 //!
 //! The wind plane is [`WIND_PLANE_SIZE`]² nodes 1 m apart (a 128 m periodic tile), Kolmogorov
 //! β = 5/3.
@@ -29,7 +34,8 @@ use freefall_core::runtime::{
 };
 use freefall_core::synthesis::Synthesizer;
 use freefall_core::wind::{
-    FieldLayout, WindField, WindFieldConfig, WindSample, WindSource, KOLMOGOROV_BETA,
+    FieldLayout, GustConfig, GustEnvelope, GustStrength, LocalWind, RadialBlast, WindField,
+    WindFieldConfig, WindSample, WindSource, KOLMOGOROV_BETA,
 };
 use freefall_db::Database;
 use std::sync::Arc;
@@ -54,6 +60,14 @@ const MAX_PREWARM: f32 = 45.0;
 /// simulated second on two cores) at a cost in accuracy that nobody sees: petals released in
 /// the same sub-step start 1/16 s × U ≈ 5 cm apart in height, well inside their flutter.
 const PREWARM_FRAME: f32 = 0.5;
+/// Peak volume flux of a blast, m³/s: 6 m/s outwards 3 m from the centre, 2.4 m/s at 5 m.
+pub const BLAST_FLUX: f32 = 800.0;
+/// Core radius of a blast, m.
+pub const BLAST_CORE_RADIUS: f32 = 1.0;
+/// Decay time of a blast, s.
+pub const BLAST_DECAY: f32 = 1.5;
+/// Height of a blast's centre above the ground, m (a point source needs to sit above it).
+pub const BLAST_HEIGHT: f32 = 0.3;
 
 /// The running petal storm. See the module documentation.
 pub struct Storm {
@@ -68,7 +82,14 @@ pub struct Storm {
     gpu_prewarm: Option<(f32, f32)>,
     /// The path the settings asked for when it was built.
     built_for: UpdatePath,
+    /// The blast the B key and `--blast-at` fire (CPU path only).
+    blast: Option<Arc<RadialBlast>>,
+    /// The hills and colliders to draw, and an id that changes with every build.
+    world_mesh: (u64, crate::world::WorldMesh),
 }
+
+/// Ids of the world meshes, so the renderer uploads each one once.
+static MESH_IDS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// The compute-pass update and the device it runs on.
 struct GpuStorm {
@@ -181,6 +202,7 @@ impl Storm {
 
         // 4. The field.
         let mut config = FieldConfig::new(scene.seed, vec![emitter]);
+        config.pickup_speed = settings.world.pickup_speed.map(|v| v as f32);
         let lifetime = config.petal_lifetime((height / descent) as f32)?;
         let gust_rms = wind.gust_rms() as f32;
         config.orientation_noise = OrientationNoise {
@@ -191,7 +213,64 @@ impl Storm {
         };
         let mut field = PetalField::new(config, motions)?.with_wind(Arc::clone(&wind));
 
-        // 5. Prewarm: one lifetime (fall from the emitter, rest, fade), so the air and the
+        // 5. The world: ground, colliders, gusts and the blast.
+        let world = &settings.world;
+        let hills = crate::world::scene_ground(world);
+        if let Some(h) = &hills {
+            field.set_ground(h.clone())?;
+        }
+        let colliders = crate::world::scene_colliders(world.collider, &**field.ground());
+        for c in &colliders {
+            field.add_collider(*c)?;
+        }
+        let mut air: Arc<dyn WindSource> = Arc::clone(&wind) as Arc<dyn WindSource>;
+        if world.gusts {
+            let defaults = GustConfig::default();
+            let strength = world.gust_strength as f32;
+            let envelope = GustEnvelope::new(GustConfig {
+                mean_calm: world.calm_seconds,
+                mean_gust: world.gust_seconds,
+                gust: GustStrength {
+                    mean: strength,
+                    fluctuation: strength * defaults.gust.fluctuation / defaults.gust.mean,
+                },
+                seed: derive_seed(scene.seed, 3),
+                ..defaults
+            })?;
+            air = Arc::new(envelope.over(air));
+        }
+        // The GPU update samples only the plain wind field: no blast there.
+        let blast = if scene.update == Some(UpdatePath::Gpu) {
+            if world.blast_at.is_some() {
+                return Err(ViewerError::InvalidArgument {
+                    flag: "--blast-at",
+                    reason: "the GPU update has no local wind sources (use --update cpu)"
+                        .to_owned(),
+                });
+            }
+            None
+        } else {
+            let centre = Vec3::new(
+                0.0,
+                field.ground().height(Default::default()) + BLAST_HEIGHT,
+                0.0,
+            );
+            Some(Arc::new(RadialBlast::new(
+                centre,
+                BLAST_FLUX,
+                BLAST_CORE_RADIUS,
+                BLAST_DECAY,
+            )?))
+        };
+        if let Some(b) = &blast {
+            air = Arc::new(LocalWind::new(air).with(Arc::clone(b)));
+        }
+        if world.gusts || blast.is_some() {
+            field.set_shared_wind(air);
+        }
+        let world_mesh = crate::world::scene_mesh(hills.as_ref(), &colliders, world.collider);
+
+        // 6. Prewarm: one lifetime (fall from the emitter, rest, fade), so the air and the
         // ground are already full.
         // On the GPU path the field stays pristine here; the prewarm runs on the GPU once the
         // device is attached.
@@ -206,6 +285,9 @@ impl Storm {
                 start_time = field.time();
             }
         }
+        if let (Some(b), Some(t)) = (&blast, world.blast_at) {
+            b.trigger(start_time + t);
+        }
         Ok(Storm {
             field,
             wind,
@@ -214,6 +296,11 @@ impl Storm {
             gpu: None,
             gpu_prewarm,
             built_for: scene.update.unwrap_or(UpdatePath::Cpu),
+            blast,
+            world_mesh: (
+                MESH_IDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+                world_mesh,
+            ),
         })
     }
 
@@ -335,11 +422,37 @@ impl Storm {
     }
 
     /// The wind velocity (m/s, world frame, y up) at a point now (zero below z0 and for a
-    /// non-finite point), for the wind slice.
+    /// non-finite point), for the wind slice: the air's wind of the field, gusts and blast
+    /// included.
     pub fn wind_at(&self, position: Vec3) -> Vec3 {
         let mut out = [WindSample::default()];
-        self.wind.sample(&[position], self.field_time(), &mut out);
+        (self.field.wind()).sample(&[position], self.field_time(), &mut out);
         out[0].velocity
+    }
+
+    /// Fires the blast now at `position` (m; a point under the ground is lifted to
+    /// [`BLAST_HEIGHT`] above it). Returns false on the GPU path, which has no blast.
+    pub fn blast(&mut self, position: Vec3) -> bool {
+        let Some(b) = &self.blast else {
+            return false;
+        };
+        let ground = self
+            .field
+            .ground()
+            .height(freefall_core::glam::Vec2::new(position.x, position.z));
+        b.set_position(Vec3::new(
+            position.x,
+            position.y.max(ground + BLAST_HEIGHT),
+            position.z,
+        ));
+        b.trigger(self.field_time());
+        true
+    }
+
+    /// The hills and colliders to draw (empty for a flat ground without a collider) and an
+    /// id that is new for every storm built.
+    pub fn world_mesh(&self) -> (u64, &crate::world::WorldMesh) {
+        (self.world_mesh.0, &self.world_mesh.1)
     }
 
     /// Changes the spawn rate (petals per second) without a rebuild.
