@@ -3,7 +3,8 @@
 use crate::phase_plot;
 use crate::readout::Readout;
 use crate::settings::{
-    FluidKind, ObjectSettings, ShapeKind, ViewerSettings, MAX_PETALS, MAX_TRAILS,
+    ColliderKind, FluidKind, GroundKind, ObjectSettings, ShapeKind, UpdatePath, ViewerSettings,
+    MAX_PETALS, MAX_TRAILS,
 };
 use freefall_core::synthesis::Preset;
 use freefall_core::wind::Terrain;
@@ -192,6 +193,60 @@ fn wind_section(ui: &mut egui::Ui, settings: &mut ViewerSettings) {
     ui.checkbox(&mut w.show_slice, "show wind slice");
 }
 
+/// Ground, collider, gusts and pick-up; switching any of them on moves the storm to the CPU
+/// update, which is the only one that has them.
+fn world_section(ui: &mut egui::Ui, settings: &mut ViewerSettings) {
+    let w = &mut settings.world;
+    egui::ComboBox::from_label("ground")
+        .selected_text(w.ground.name())
+        .show_ui(ui, |ui| {
+            for g in GroundKind::ALL {
+                ui.selectable_value(&mut w.ground, g, g.name());
+            }
+        });
+    egui::ComboBox::from_label("collider")
+        .selected_text(w.collider.name())
+        .show_ui(ui, |ui| {
+            for c in ColliderKind::ALL {
+                ui.selectable_value(&mut w.collider, c, c.name());
+            }
+        });
+    ui.checkbox(&mut w.gusts, "gusts and calm spells");
+    ui.add_enabled_ui(w.gusts, |ui| {
+        ui.add(
+            egui::Slider::new(&mut w.calm_seconds, 0.5..=60.0)
+                .logarithmic(true)
+                .suffix(" s")
+                .text("mean calm"),
+        );
+        ui.add(
+            egui::Slider::new(&mut w.gust_seconds, 0.5..=30.0)
+                .logarithmic(true)
+                .suffix(" s")
+                .text("mean gust"),
+        );
+        ui.add(egui::Slider::new(&mut w.gust_strength, 0.0..=5.0).text("gust strength ×"));
+    });
+    let mut pickup = w.pickup_speed.is_some();
+    ui.checkbox(&mut pickup, "wind picks resting petals up");
+    match (pickup, w.pickup_speed) {
+        (true, None) => w.pickup_speed = Some(2.0),
+        (false, Some(_)) => w.pickup_speed = None,
+        _ => {}
+    }
+    if let Some(v) = w.pickup_speed.as_mut() {
+        ui.add(
+            egui::Slider::new(v, 0.2..=10.0)
+                .suffix(" m/s")
+                .text("pick-up speed"),
+        );
+    }
+    ui.weak("B: blast under the cursor (CPU update)");
+    if w.needs_cpu() && settings.scene.update == Some(UpdatePath::Gpu) {
+        settings.scene.update = Some(UpdatePath::Cpu);
+    }
+}
+
 fn scene_section(
     ui: &mut egui::Ui,
     settings: &mut ViewerSettings,
@@ -326,7 +381,13 @@ pub fn show(
                 egui::CollapsingHeader::new("Scene")
                     .default_open(true)
                     .show(ui, |ui| scene_section(ui, settings, info, &mut actions));
-                ui.weak("drag: orbit · wheel: zoom · space: pause · R: reset · H: hide panel");
+                egui::CollapsingHeader::new("World")
+                    .default_open(false)
+                    .show(ui, |ui| world_section(ui, settings));
+                ui.weak(
+                    "drag: orbit · wheel: zoom · space: pause · R: reset · H: hide panel · \
+                     B: blast",
+                );
             });
         });
     let ctx = ui.ctx().clone();

@@ -6,6 +6,7 @@ use crate::camera::OrbitCamera;
 use crate::gpu::Gpu;
 use crate::settings::ShapeKind;
 use crate::shaders::{self, ShaderSource};
+use crate::world::{WorldMesh, WorldVertex};
 use bytemuck::{Pod, Zeroable};
 use freefall_core::runtime::{Instance, MeshOutline, PetalMesh, PetalVertex};
 use glam::Vec3;
@@ -56,6 +57,9 @@ pub struct SceneFrame<'a> {
     pub aspect: f32,
     /// Drawn size over true size (1 = true size).
     pub size_exaggeration: f32,
+    /// The hills and colliders ([`crate::storm::Storm::world_mesh`]) and their id: uploaded
+    /// when the id changes, drawn when not empty.
+    pub world: (u64, &'a WorldMesh),
 }
 
 /// Offscreen attachments sized to the output.
@@ -75,6 +79,7 @@ pub struct SceneRenderer {
     bind_group: wgpu::BindGroup,
     sky: wgpu::RenderPipeline,
     ground: wgpu::RenderPipeline,
+    world: wgpu::RenderPipeline,
     petals: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
     mesh_vertices: wgpu::Buffer,
@@ -88,6 +93,10 @@ pub struct SceneRenderer {
     instance_capacity: usize,
     line_buffer: wgpu::Buffer,
     line_capacity: usize,
+    world_vertices: wgpu::Buffer,
+    world_indices: wgpu::Buffer,
+    world_index_count: u32,
+    world_id: u64,
     attachments: Option<Attachments>,
 }
 
@@ -243,12 +252,25 @@ impl SceneRenderer {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
         })];
+        let world_layouts = [Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<WorldVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4],
+        })];
         use wgpu::CompareFunction::LessEqual;
         use wgpu::PrimitiveTopology::{LineList, TriangleList};
         // The sky is drawn after the ground at the far plane with a depth test, so it is only
         // shaded where the ground does not cover (the same image, fewer fragments).
         let sky = make(shaders::SKY, &[], TriangleList, false, LessEqual, None);
         let ground = make(shaders::GROUND, &[], TriangleList, true, LessEqual, None);
+        let world = make(
+            shaders::WORLD,
+            &world_layouts,
+            TriangleList,
+            true,
+            LessEqual,
+            None,
+        );
         let petals = make(
             shaders::PETAL,
             &petal_layouts,
@@ -285,6 +307,7 @@ impl SceneRenderer {
             bind_group,
             sky,
             ground,
+            world,
             petals,
             lines,
             mesh_vertices,
@@ -296,6 +319,10 @@ impl SceneRenderer {
             instance_capacity: 0,
             line_buffer: create_buffer(device, "lines", 16, wgpu::BufferUsages::VERTEX),
             line_capacity: 0,
+            world_vertices: create_buffer(device, "world vertices", 16, wgpu::BufferUsages::VERTEX),
+            world_indices: create_buffer(device, "world indices", 16, wgpu::BufferUsages::INDEX),
+            world_index_count: 0,
+            world_id: 0,
             attachments: None,
         }
     }
@@ -418,6 +445,31 @@ impl SceneRenderer {
         if !frame.lines.is_empty() {
             queue.write_buffer(&self.line_buffer, 0, bytemuck::cast_slice(frame.lines));
         }
+        let (world_id, world) = frame.world;
+        if world_id != self.world_id {
+            self.world_id = world_id;
+            self.world_index_count = world.indices.len() as u32;
+            if !world.is_empty() {
+                self.world_vertices = create_buffer(
+                    device,
+                    "world vertices",
+                    std::mem::size_of_val(world.vertices.as_slice()) as u64,
+                    wgpu::BufferUsages::VERTEX,
+                );
+                self.world_indices = create_buffer(
+                    device,
+                    "world indices",
+                    std::mem::size_of_val(world.indices.as_slice()) as u64,
+                    wgpu::BufferUsages::INDEX,
+                );
+                queue.write_buffer(
+                    &self.world_vertices,
+                    0,
+                    bytemuck::cast_slice(&world.vertices),
+                );
+                queue.write_buffer(&self.world_indices, 0, bytemuck::cast_slice(&world.indices));
+            }
+        }
 
         let attachments = self
             .attachments
@@ -453,6 +505,12 @@ impl SceneRenderer {
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_pipeline(&self.ground);
         pass.draw(0..6, 0..1);
+        if self.world_index_count > 0 {
+            pass.set_pipeline(&self.world);
+            pass.set_vertex_buffer(0, self.world_vertices.slice(..));
+            pass.set_index_buffer(self.world_indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..self.world_index_count, 0, 0..1);
+        }
         pass.set_pipeline(&self.sky);
         pass.draw(0..3, 0..1);
         let (instances, count) = match frame.gpu_instances {

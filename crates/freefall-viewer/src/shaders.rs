@@ -35,6 +35,11 @@ pub const GROUND: ShaderSource = ShaderSource {
     name: "ground",
     body: include_str!("shaders/ground.wgsl"),
 };
+/// Hills and colliders (lit triangle meshes).
+pub const WORLD: ShaderSource = ShaderSource {
+    name: "world",
+    body: include_str!("shaders/world.wgsl"),
+};
 /// Trails and wind arrows.
 pub const LINES: ShaderSource = ShaderSource {
     name: "lines",
@@ -42,7 +47,7 @@ pub const LINES: ShaderSource = ShaderSource {
 };
 
 /// Every scene shader.
-pub const ALL: [ShaderSource; 4] = [PETAL, SKY, GROUND, LINES];
+pub const ALL: [ShaderSource; 5] = [PETAL, SKY, GROUND, WORLD, LINES];
 
 #[cfg(test)]
 mod tests {

@@ -48,6 +48,9 @@ pub enum Command {
     Reset,
     /// H: hide or show the panel.
     TogglePanel,
+    /// B: fire a blast at the scene centre ([`Viewer::blast_at_screen`] aims it at the
+    /// cursor).
+    Blast,
 }
 
 /// See the module documentation.
@@ -100,7 +103,10 @@ impl Viewer {
         let update = settings
             .scene
             .update
-            .unwrap_or(UpdatePath::default_for(gpu.is_cpu_adapter()));
+            // The GPU update refuses hills, colliders, gusts, pick-up and blasts.
+            .unwrap_or(UpdatePath::default_for(
+                gpu.is_cpu_adapter() || settings.world.needs_cpu(),
+            ));
         settings.scene.update = Some(update);
         let mut storm = builder.build_now(&settings)?;
         if storm.built_for() == UpdatePath::Gpu {
@@ -191,7 +197,36 @@ impl Viewer {
             Command::TogglePause => self.settings.scene.paused = !self.settings.scene.paused,
             Command::Reset => self.request_rebuild(),
             Command::TogglePanel => self.settings.show_panel = !self.settings.show_panel,
+            Command::Blast => self.blast(freefall_core::glam::Vec3::ZERO),
         }
+    }
+
+    /// Fires the storm's blast at `position` (m), or says in the panel why it cannot (the
+    /// GPU update has none).
+    fn blast(&mut self, position: freefall_core::glam::Vec3) {
+        if !self.storm.blast(position) {
+            self.error = Some("blasts need the CPU update (choose it under Scene)".to_owned());
+        }
+    }
+
+    /// Fires a blast where the ray through pixel `cursor` of a `size` image meets the ground
+    /// (marching 0.1 m steps out to 150 m), or at the scene centre if it meets none.
+    pub fn blast_at_screen(&mut self, cursor: (f32, f32), size: (u32, u32)) {
+        use freefall_core::glam::{Vec2, Vec3, Vec4};
+        let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
+        let inv = self.camera.view_projection(w / h).inverse();
+        let ndc = Vec2::new(2.0 * cursor.0 / w - 1.0, 1.0 - 2.0 * cursor.1 / h);
+        let point = |z: f32| {
+            let p = inv * Vec4::new(ndc.x, ndc.y, z, 1.0);
+            p.truncate() / p.w
+        };
+        let (near, far) = (point(0.0), point(1.0));
+        let dir = (far - near).normalize_or_zero();
+        let ground = self.storm.field().ground().clone();
+        let hit = (0..1500)
+            .map(|k| near + dir * (0.1 * k as f32))
+            .find(|p| p.y <= ground.height(Vec2::new(p.x, p.z)));
+        self.blast(hit.unwrap_or(Vec3::ZERO));
     }
 
     /// Restarts the simulation from the current settings, now (on this thread). When they do
@@ -380,6 +415,7 @@ impl Viewer {
             shape: self.settings.object.shape,
             aspect: self.settings.object.aspect(),
             size_exaggeration: self.settings.scene.size_exaggeration,
+            world: self.storm.world_mesh(),
         };
         let begin = self.timer.as_ref().map(GpuTimer::begin);
         self.scene

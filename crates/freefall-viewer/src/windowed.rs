@@ -247,6 +247,17 @@ impl Running {
                     Key::Named(NamedKey::Space) => Some(Command::TogglePause),
                     Key::Character(c) if c.eq_ignore_ascii_case("r") => Some(Command::Reset),
                     Key::Character(c) if c.eq_ignore_ascii_case("h") => Some(Command::TogglePanel),
+                    Key::Character(c) if c.eq_ignore_ascii_case("b") => {
+                        // At the ground under the cursor, else the scene centre.
+                        match self.last_cursor {
+                            Some((x, y)) => self.viewer.blast_at_screen(
+                                (x as f32, y as f32),
+                                (self.config.width, self.config.height),
+                            ),
+                            None => self.viewer.command(Command::Blast),
+                        }
+                        None
+                    }
                     _ => None,
                 };
                 if let Some(c) = command {

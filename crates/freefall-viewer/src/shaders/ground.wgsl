@@ -20,23 +20,9 @@ fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
     return out;
 }
 
-fn hash(p: vec2<f32>) -> f32 {
-    return fract(sin(dot(p, vec2<f32>(127.1, 311.7))) * 43758.5453);
-}
-
-// Smooth value noise.
-fn noise(p: vec2<f32>) -> f32 {
-    let i = floor(p);
-    let f = fract(p);
-    let u = f * f * (3.0 - 2.0 * f);
-    return mix(mix(hash(i), hash(i + vec2<f32>(1.0, 0.0)), u.x),
-               mix(hash(i + vec2<f32>(0.0, 1.0)), hash(i + vec2<f32>(1.0, 1.0)), u.x), u.y);
-}
-
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    let p = in.world_pos.xz;
-    let variation = 0.75 + 0.25 * noise(p * 0.35) + 0.1 * noise(p * 2.3);
+    let variation = meadow(in.world_pos.xz);
     let ndl = max(scene.sun_dir.y, 0.0);
     let ambient = scene.sky_zenith.rgb * 0.35;
     var color = scene.ground_color.rgb * variation * (ambient + scene.sun_color.rgb * ndl);

@@ -23,3 +23,22 @@ fn apply_fog(color: vec3<f32>, world_pos: vec3<f32>) -> vec3<f32> {
     let f = 1.0 - exp(-d * scene.params.x);
     return mix(color, scene.sky_horizon.rgb, clamp(f, 0.0, 1.0));
 }
+
+fn hash(p: vec2<f32>) -> f32 {
+    return fract(sin(dot(p, vec2<f32>(127.1, 311.7))) * 43758.5453);
+}
+
+// Smooth value noise.
+fn noise(p: vec2<f32>) -> f32 {
+    let i = floor(p);
+    let f = fract(p);
+    let u = f * f * (3.0 - 2.0 * f);
+    return mix(mix(hash(i), hash(i + vec2<f32>(1.0, 0.0)), u.x),
+               mix(hash(i + vec2<f32>(0.0, 1.0)), hash(i + vec2<f32>(1.0, 1.0)), u.x), u.y);
+}
+
+// The meadow's brightness variation at a ground point (x, z), shared by the level ground
+// and the hills so the two match where they meet.
+fn meadow(p: vec2<f32>) -> f32 {
+    return 0.75 + 0.25 * noise(p * 0.35) + 0.1 * noise(p * 2.3);
+}
