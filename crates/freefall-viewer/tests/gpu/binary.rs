@@ -66,6 +66,50 @@ fn bad_arguments_give_one_line_and_a_non_zero_exit() {
     }
 }
 
+/// The GPU update has no hills, colliders, gusts or blasts: asking for both is one line
+/// naming what it cannot run, exit 1.
+#[test]
+fn the_gpu_update_refuses_the_world_options_in_one_line() {
+    for (args, expected) in [
+        (&["--ground", "hills"][..], "a ground other than the level"),
+        (&["--collider", "table"], "colliders"),
+        (&["--gusts"], "wind source"),
+        (&["--blast-at", "1"], "--blast-at"),
+    ] {
+        let mut cmd = Command::new(BIN);
+        cmd.args([
+            "--headless",
+            "--frames",
+            "1",
+            "--size",
+            "64x64",
+            "--petals",
+            "100",
+        ])
+        .args(["--update", "gpu"])
+        .args(args);
+        let out = run_with_deadline(cmd, Duration::from_secs(120));
+        let line = the_one_error_line(&out);
+        assert!(
+            line.starts_with("freefall-viewer: ") && line.contains(expected),
+            "{args:?}: {line}"
+        );
+    }
+    // Bad values of the new flags are refused by the parser, in one line.
+    for args in [
+        &["--ground", "mountains"][..],
+        &["--collider", "chair"],
+        &["--pickup-speed", "-1"],
+    ] {
+        let mut cmd = Command::new(BIN);
+        cmd.args(["--headless"]).args(args);
+        let out = run_with_deadline(cmd, Duration::from_secs(30));
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let lines = stderr_lines(&out);
+        assert_eq!(lines.len(), 1, "{args:?}: {lines:?}");
+    }
+}
+
 #[test]
 fn no_adapter_is_one_clear_message_naming_the_backends() {
     // dx12 is not compiled in on Linux, so no adapter can exist.

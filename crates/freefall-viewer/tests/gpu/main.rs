@@ -7,3 +7,4 @@ mod binary;
 mod common;
 mod gpu_update;
 mod headless_render;
+mod world;
