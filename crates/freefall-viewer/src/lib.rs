@@ -17,8 +17,15 @@
 //!   that writes the instance buffer the draw reads (`--update gpu`; the default on a real
 //!   GPU, the CPU path on software adapters such as lavapipe), checked slot by slot against
 //!   the CPU runtime in `tests/gpu/gpu_update.rs`.
+//! * [`world`] and `src/shaders/world.wgsl`: the world options (`--ground hills`,
+//!   `--collider table|sphere`, `--gusts`, `--pickup-speed`, `--blast-at`; the panel's
+//!   "World" section): the core's heightfield and colliders the petals meet, and the lit
+//!   meshes drawn of the same objects. They run on the CPU update only.
 //! * [`viewer::Viewer`]: one frame = panel, simulation step, scene pass, egui pass; shared by
 //!   [`windowed`] (winit 0.30) and [`headless`] (offscreen, PNG readback).
+//!
+//! Keys in the window: drag to orbit, wheel to zoom, Space pauses, R restarts, H hides the
+//! panel, B fires a radial blast at the ground under the cursor (CPU update).
 //!
 //! Windowed mode picks an sRGB surface format and the `Fifo` (vsync) present mode
 //! explicitly; lavapipe lists `Immediate` first (see [`windowed`]). The built-in segment

@@ -402,7 +402,8 @@ impl Default for WorldSettings {
             gusts: false,
             calm_seconds: gust.mean_calm,
             gust_seconds: gust.mean_gust,
-            gust_strength: f64::from(gust.gust.mean),
+            // The core's 1.4, as the decimal a person types (its f32 widens to 1.3999…).
+            gust_strength: (f64::from(gust.gust.mean) * 1e6).round() / 1e6,
             pickup_speed: None,
             blast_at: None,
         }

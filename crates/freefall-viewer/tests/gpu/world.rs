@@ -101,7 +101,9 @@ fn hills_table_and_gusts_are_drawn_where_they_stand() {
 #[test]
 fn petals_come_to_rest_on_the_table_top_and_never_inside_it() {
     let (mut settings, _) = world_scene();
-    settings.scene.petals = 3000;
+    // The default storm (10 000 petals, 800 a second): the 2.4 m² top catches a few dozen.
+    settings.scene.petals = 10_000;
+    settings.scene.spawn_rate = 800.0;
     let mut storm = Storm::new(&settings, Database::builtin()).expect("storm");
     for _ in 0..60 {
         storm.step(1.0 / 60.0);
@@ -124,7 +126,8 @@ fn petals_come_to_rest_on_the_table_top_and_never_inside_it() {
             (-1e-3..0.02).contains(&d) && (p.y - top_y).abs() < 0.02
         })
         .count();
-    assert!(on_top >= 5, "{on_top} petals rest on the table top");
+
+    assert!(on_top >= 10, "{on_top} petals rest on the table top");
     let inside = visible
         .iter()
         .filter(|p| colliders.iter().any(|c| c.signed_distance(**p) < -1e-3))
