@@ -572,6 +572,75 @@ mod tests {
         source.step(0.0); // paused: not an error
     }
 
+    /// A blast at the centre with pick-up on lifts resting petals off the ground: many more
+    /// petals that lay within 5 cm of it move than in the same storm without the blast
+    /// (there only those about to land do).
+    #[test]
+    fn a_blast_with_pick_up_lifts_resting_petals() {
+        let lifted = |blast: Option<f64>| {
+            let mut s = settings(1500);
+            s.scene.spawn_rate = 150.0;
+            s.scene.prewarm = true;
+            s.world.blast_at = blast;
+            s.world.pickup_speed = Some(3.0);
+            let mut storm = Storm::new(&s, Database::builtin()).unwrap();
+            for _ in 0..3 {
+                storm.step(1.0 / 30.0);
+            }
+            let before: Vec<_> = storm
+                .instances()
+                .iter()
+                .map(|i| (i.position, i.scale))
+                .collect();
+            for _ in 0..6 {
+                storm.step(1.0 / 30.0);
+            }
+            assert!(storm.error().is_none());
+            // Slots on the ground before, still near it after (not recycled to the emitter),
+            // that moved.
+            before
+                .iter()
+                .zip(storm.instances())
+                .filter(|((p, scale), now)| {
+                    *scale > 0.0
+                        && p[1] < 0.05
+                        && now.position[1] < 3.0
+                        && Vec3::from_array(*p).distance(Vec3::from_array(now.position)) > 0.01
+                })
+                .count()
+        };
+        let (with, without) = (lifted(Some(0.1)), lifted(None));
+        assert!(
+            with > without + 20,
+            "{with} petals near the ground moved after the blast, {without} without it"
+        );
+    }
+
+    /// The gust envelope scales the wind between its calm and gust factors.
+    #[test]
+    fn gusts_scale_the_wind_between_calm_and_gust() {
+        let mut s = settings(10);
+        s.wind.gustiness = 0.0; // a steady wind: the envelope is all that changes it
+        let plain = Storm::new(&s, Database::builtin()).unwrap();
+        s.world.gusts = true;
+        s.world.gust_strength = 2.0;
+        let mut gusty = Storm::new(&s, Database::builtin()).unwrap();
+        let p = Vec3::new(0.0, 10.0, 0.0);
+        let u = plain.wind_at(p).x;
+        let (mut lo, mut hi) = (f32::INFINITY, 0.0f32);
+        for _ in 0..600 {
+            gusty.step(0.1);
+            let r = gusty.wind_at(p).x / u;
+            (lo, hi) = (lo.min(r), hi.max(r));
+        }
+        let calm = freefall_core::wind::GustConfig::default().calm.mean;
+        assert!(lo >= calm - 1e-4 && hi <= 2.0 + 1e-4, "{lo}..{hi}");
+        assert!(
+            hi - lo > 0.5,
+            "a minute of wind never changed spell: {lo}..{hi}"
+        );
+    }
+
     #[test]
     fn wind_at_samples_the_wind_field() {
         let mut s = settings(10);
