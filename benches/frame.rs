@@ -43,6 +43,11 @@ const DT: f32 = 1.0 / 60.0;
 const CHUNK: usize = 4096;
 
 fn sizes() -> Vec<usize> {
+    // `cargo test --all-targets` runs every bench once as a smoke test (criterion's test
+    // mode, no `--bench` argument): the smallest N proves it works, in unoptimised code.
+    if !std::env::args().any(|a| a == "--bench") {
+        return vec![1_000];
+    }
     let quick = std::env::var("FREEFALL_BENCH_QUICK").is_ok_and(|v| v != "0");
     let max = std::env::var("FREEFALL_BENCH_MAX_N")
         .ok()

@@ -27,6 +27,11 @@ const DT: f32 = 1.0 / 60.0;
 const PREWARM: f32 = 6.0;
 
 fn sizes() -> Vec<usize> {
+    // Under `cargo test --all-targets` (criterion's test mode, no `--bench` argument) one
+    // small N proves the bench runs; the large ones are for `cargo bench`.
+    if !std::env::args().any(|a| a == "--bench") {
+        return vec![10_000];
+    }
     let max = std::env::var("FREEFALL_BENCH_MAX_N")
         .ok()
         .and_then(|v| v.parse::<usize>().ok())
