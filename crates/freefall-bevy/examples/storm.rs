@@ -1,5 +1,6 @@
 //! A tree shedding petals and leaves in a gusty spectral wind, a petal storm blowing in
-//! from upwind, lit by the sun with shadows, and an orbiting camera.
+//! from upwind, lit by the sun with shadows, and an orbiting camera. Petals settle on a
+//! garden table and slide off the trunk (both `PetalCollider`s).
 //!
 //! ```sh
 //! cargo run --release --manifest-path crates/freefall-bevy/Cargo.toml --example storm
@@ -13,8 +14,8 @@ use bevy::prelude::*;
 use freefall_bevy::freefall::core::synthesis::Preset;
 use freefall_bevy::freefall::core::wind::{GustConfig, WindFieldConfig};
 use freefall_bevy::{
-    BurstPetals, FreefallPlugin, PetalEmitter, PetalKindSpec, PetalStorm, StormBuilder, StormError,
-    Wind,
+    BurstPetals, FreefallPlugin, PetalCollider, PetalEmitter, PetalKindSpec, PetalStorm,
+    StormBuilder, StormError, Wind,
 };
 
 /// Height of the tree's crown centre, m.
@@ -112,6 +113,18 @@ fn setup(
         Mesh3d(meshes.add(Cylinder::new(0.22, CROWN))),
         MeshMaterial3d(materials.add(Color::srgb(0.35, 0.24, 0.16))),
         Transform::from_xyz(0.0, CROWN / 2.0, 0.0),
+        PetalCollider::Capsule {
+            half_length: CROWN / 2.0,
+            radius: 0.22,
+        },
+    ));
+    // A garden table downwind of the tree: petals collect on its top.
+    let top = Vec3::new(0.8, 0.04, 0.5);
+    commands.spawn((
+        Mesh3d(meshes.add(Cuboid::from_size(2.0 * top))),
+        MeshMaterial3d(materials.add(Color::srgb(0.55, 0.4, 0.28))),
+        Transform::from_xyz(2.6, 0.75, 0.8),
+        PetalCollider::Cuboid { half_extents: top },
     ));
     commands.spawn((
         Mesh3d(meshes.add(Sphere::new(1.0).mesh().uv(24, 16))),

@@ -3,6 +3,7 @@
 use freefall::core::runtime::RuntimeError;
 use freefall::core::synthesis::SynthesisError;
 use freefall::core::wind::WindError;
+use freefall::core::world::WorldError;
 
 /// What can go wrong building or driving a [`crate::PetalStorm`].
 #[derive(Debug, thiserror::Error)]
@@ -14,6 +15,10 @@ pub enum StormError {
     /// A wind configuration could not be built.
     #[error(transparent)]
     Wind(#[from] WindError),
+    /// A ground or collider shape is invalid (a heightfield of the wrong size, a height
+    /// that is not finite, a radius ≤ 0).
+    #[error(transparent)]
+    World(#[from] WorldError),
     /// A petal kind's falls could not be synthesized.
     #[error(transparent)]
     Synthesis(#[from] SynthesisError),

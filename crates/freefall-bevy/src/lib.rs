@@ -14,17 +14,26 @@
 //! versions. The freefall crate itself is re-exported as [`freefall`] for its presets,
 //! bodies and wind configurations (plain numbers, no vector types).
 //!
-//! The runtime's ground colliders are not wired in yet: petals land on the plane y = 0.
+//! Petals land on the storm's [`PetalGround`] (the plane y = 0 unless
+//! [`StormBuilder::ground`] says otherwise: a raised plane, a slope, a heightfield) and
+//! rest on or slide off every entity with a [`PetalCollider`] (sphere, capsule, box), whose
+//! pose follows its `GlobalTransform` each frame.
 //!
 //! ```
 //! use bevy::prelude::*;
 //! use freefall_bevy::freefall::core::synthesis::Preset;
-//! use freefall_bevy::{FreefallPlugin, PetalEmitter, PetalKindSpec, PetalStorm, StormBuilder, Wind};
+//! use freefall_bevy::{
+//!     FreefallPlugin, PetalCollider, PetalEmitter, PetalGround, PetalKindSpec, PetalStorm,
+//!     StormBuilder, Wind,
+//! };
 //!
 //! let mut builder = StormBuilder::new(7);
 //! let pink = Color::linear_rgb(1.0, 0.6, 0.7);
 //! let petal = builder.add_kind(&PetalKindSpec { falls: 2, ..PetalKindSpec::new(Preset::petal(), pink) })?;
-//! let storm = builder.wind(Wind::Uniform { velocity: Vec3::new(1.0, 0.0, 0.0) }).build()?;
+//! let storm = builder
+//!     .wind(Wind::Uniform { velocity: Vec3::new(1.0, 0.0, 0.0) })
+//!     .ground(PetalGround::Flat { height: 0.5 }) // a raised floor
+//!     .build()?;
 //!
 //! let mut app = App::new();
 //! // Simulation only here (no renderer in a doc test); `FreefallPlugin::default()` also
@@ -37,11 +46,17 @@
 //!     PetalEmitter::disk(1.0, 100.0, 200, petal),
 //!     Transform::from_xyz(0.0, 3.0, 0.0),
 //! ));
+//! // A table top petals settle on; it follows the entity's transform.
+//! app.world_mut().spawn((
+//!     PetalCollider::Cuboid { half_extents: Vec3::new(0.8, 0.05, 0.5) },
+//!     Transform::from_xyz(0.0, 1.2, 0.0),
+//! ));
 //! for _ in 0..30 {
 //!     app.update();
 //! }
 //! let storm = app.world().resource::<PetalStorm>();
 //! assert_eq!(storm.capacity(), 200);
+//! assert_eq!(storm.collider_count(), 1);
 //! # Ok::<(), freefall_bevy::StormError>(())
 //! ```
 
@@ -54,6 +69,7 @@ mod plugin;
 mod render;
 mod storm;
 mod wind;
+mod world;
 
 pub use emitter::{EmitterShape, PetalEmitter};
 pub use error::StormError;
@@ -61,6 +77,7 @@ pub use plugin::{BurstPetals, FreefallPlugin, FreefallSystems, KillPetal};
 pub use render::{PetalAssets, PetalSlot};
 pub use storm::{PetalKindSpec, PetalStorm, StormBuilder};
 pub use wind::Wind;
+pub use world::{PetalCollider, PetalGround};
 
 /// The freefall crate this plugin is built on (presets, bodies, wind configurations, the
 /// raw [`PetalField`](freefall::core::runtime::PetalField) behind [`PetalStorm::field`]).

@@ -16,6 +16,7 @@ use freefall::core::runtime::PetalKindId;
 use crate::emitter::{EmitterShape, PetalEmitter};
 use crate::render;
 use crate::storm::PetalStorm;
+use crate::world::PetalCollider;
 
 /// Adds the systems that drive a [`PetalStorm`] resource, in `PostUpdate` before transform
 /// propagation, in the order of [`FreefallSystems`]. Without the resource they do nothing.
@@ -55,7 +56,8 @@ impl FreefallPlugin {
 /// `TransformSystems::Propagate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum FreefallSystems {
-    /// Adds new [`PetalEmitter`]s to the field, moves the areas, applies changes.
+    /// Adds new [`PetalEmitter`]s to the field, moves the areas, applies changes; then adds,
+    /// poses and removes the [`PetalCollider`]s.
     Emitters,
     /// Applies [`KillPetal`] and [`BurstPetals`], then steps the field by the frame's dt.
     Step,
@@ -122,7 +124,9 @@ impl Plugin for FreefallPlugin {
             .add_systems(
                 PostUpdate,
                 (
-                    sync_emitters.in_set(FreefallSystems::Emitters),
+                    (sync_emitters, sync_colliders)
+                        .chain()
+                        .in_set(FreefallSystems::Emitters),
                     step_storm.in_set(FreefallSystems::Step),
                 ),
             );
@@ -154,6 +158,27 @@ fn sync_emitters(
             Some(_) => Ok(()),
         };
         if let Err(e) = result {
+            storm.report(e);
+        }
+    }
+}
+
+fn sync_colliders(
+    storm: Option<ResMut<PetalStorm>>,
+    colliders: Query<(Entity, Ref<PetalCollider>, Ref<GlobalTransform>)>,
+    mut removed: RemovedComponents<PetalCollider>,
+) {
+    let Some(mut storm) = storm else {
+        return;
+    };
+    for entity in removed.read() {
+        if let Err(e) = storm.remove_collider(entity) {
+            storm.report(e);
+        }
+    }
+    for (entity, collider, at) in &colliders {
+        let changed = collider.is_changed() || at.is_changed();
+        if let Err(e) = storm.sync_collider(entity, &collider, &at, changed) {
             storm.report(e);
         }
     }

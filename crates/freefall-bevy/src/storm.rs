@@ -8,17 +8,20 @@ use bevy::ecs::entity::Entity;
 use bevy::ecs::resource::Resource;
 use bevy::math::Vec3;
 use freefall::core::runtime::{
-    Burst, FieldConfig, MeshOutline, MotionLibrary, PetalField, PetalKindId, Phase, Removal,
-    SynthesizedFalls,
+    Burst, ColliderHandle, FieldConfig, MeshOutline, MotionLibrary, PetalField, PetalKindId, Phase,
+    Removal, SynthesizedFalls,
 };
 use freefall::core::synthesis::{Preset, Synthesizer};
 use freefall::core::wind::WindSource;
+use freefall::core::world::Ground;
 use freefall::db::Database;
 
 use crate::convert::{from_ff, to_ff};
 use crate::emitter::{EmitterShape, PetalEmitter};
 use crate::error::StormError;
 use crate::wind::Wind;
+use crate::world::{PetalCollider, PetalGround};
+use bevy::transform::components::GlobalTransform;
 
 /// One kind of falling object for [`StormBuilder::add_kind`]: a synthesis preset (one of
 /// freefall's presets, or [`Preset::custom`] for any thin body in any fluid), its colour
@@ -59,6 +62,7 @@ pub struct StormBuilder {
     motions: Option<MotionLibrary>,
     outlines: Vec<MeshOutline>,
     wind: Wind,
+    ground: PetalGround,
 }
 
 impl StormBuilder {
@@ -71,6 +75,7 @@ impl StormBuilder {
             motions: None,
             outlines: Vec::new(),
             wind: Wind::Still,
+            ground: PetalGround::default(),
         }
     }
 
@@ -114,6 +119,23 @@ impl StormBuilder {
         self
     }
 
+    /// The ground petals land on (default: the plane y = 0); checked by
+    /// [`StormBuilder::build`]. Every emitter's area must lie above it.
+    pub fn ground(mut self, ground: PetalGround) -> Self {
+        self.ground = ground;
+        self
+    }
+
+    /// Pick-up: a resting petal is lifted back into the air when the wind speed at it
+    /// exceeds `speed` m/s (finite, > 0; checked by [`StormBuilder::build`]). `None` (the
+    /// default) leaves landed petals where they lie. Physically the threshold is about 1.4 to
+    /// 2 times a kind's descent speed scale (see `FieldConfig::pickup_speed` in
+    /// [`freefall::core::runtime`]).
+    pub fn pickup_speed(mut self, speed: Option<f32>) -> Self {
+        self.config.pickup_speed = speed;
+        self
+    }
+
     /// Seconds a landed petal lies at full opacity before it fades (≥ 0), and seconds it
     /// takes to fade (> 0); checked by [`StormBuilder::build`].
     pub fn ground_timings(mut self, rest: f32, fade: f32) -> Self {
@@ -126,10 +148,13 @@ impl StormBuilder {
     /// [`PetalEmitter`] is spawned.
     ///
     /// # Errors
-    /// [`StormError::Wind`] if the wind cannot be built, [`StormError::Runtime`] for timings
-    /// out of range or a storm without kinds.
+    /// [`StormError::Wind`] if the wind cannot be built, [`StormError::World`] for an
+    /// invalid ground (a heightfield whose heights do not fill its grid, a height that is not
+    /// finite), [`StormError::Runtime`] for timings or a pick-up speed out of range,
+    /// [`StormError::InvalidParameter`] for a storm without kinds.
     pub fn build(mut self) -> Result<PetalStorm, StormError> {
         let wind = self.wind.build()?;
+        let ground = self.ground.build()?;
         if wind.gust_rms > 0.0 {
             self.config.orientation_noise.reference_speed = wind.gust_rms;
         }
@@ -157,7 +182,9 @@ impl StormBuilder {
             motions: Some(motions),
             field: None,
             wind: wind.source,
+            ground,
             emitters: HashMap::new(),
+            colliders: HashMap::new(),
             errors: 0,
             last_error: None,
         })
@@ -182,7 +209,9 @@ pub struct PetalStorm {
     kinds: Vec<KindLook>,
     field: Option<PetalField>,
     wind: Arc<dyn WindSource>,
+    ground: Arc<dyn Ground>,
     emitters: HashMap<Entity, usize>,
+    colliders: HashMap<Entity, ColliderHandle>,
     errors: u64,
     last_error: Option<StormError>,
 }
@@ -270,6 +299,27 @@ impl PetalStorm {
         Ok(())
     }
 
+    /// Replaces the ground (from the next step on: resting petals move onto the new
+    /// surface, or fall if it dropped away beneath them).
+    ///
+    /// # Errors
+    /// [`StormError::World`] for an invalid ground, [`StormError::Runtime`] if an emitter's
+    /// area is not above it; the storm keeps its ground then.
+    pub fn set_ground(&mut self, ground: &PetalGround) -> Result<(), StormError> {
+        let built = ground.build()?;
+        if let Some(field) = &mut self.field {
+            field.set_shared_ground(built.clone())?;
+        }
+        self.ground = built;
+        Ok(())
+    }
+
+    /// Number of [`PetalCollider`] entities the field holds (colliders spawned before the
+    /// first emitter join it with the field).
+    pub fn collider_count(&self) -> usize {
+        self.colliders.len()
+    }
+
     /// How many frames' bursts, kills or emitter changes were refused so far (each is also
     /// logged as a warning).
     pub fn error_count(&self) -> u64 {
@@ -309,6 +359,10 @@ impl PetalStorm {
                     Ok(field) => {
                         let mut field = field;
                         field.set_shared_wind(self.wind.clone());
+                        if let Err(e) = field.set_shared_ground(self.ground.clone()) {
+                            self.motions = Some(motions);
+                            return Err(e.into());
+                        }
                         self.field = Some(field);
                         0
                     }
@@ -322,6 +376,37 @@ impl PetalStorm {
         };
         self.emitters.insert(entity, index);
         Ok(index)
+    }
+
+    /// Adds the collider of `entity`, or moves and reshapes it; does nothing before the
+    /// field exists (the plugin calls again every frame until it does).
+    pub(crate) fn sync_collider(
+        &mut self,
+        entity: Entity,
+        collider: &PetalCollider,
+        at: &GlobalTransform,
+        changed: bool,
+    ) -> Result<(), StormError> {
+        let Some(field) = &mut self.field else {
+            return Ok(());
+        };
+        match self.colliders.get(&entity) {
+            None => {
+                let handle = field.add_collider(collider.posed(at))?;
+                self.colliders.insert(entity, handle);
+            }
+            Some(&handle) if changed => field.set_collider(handle, collider.posed(at))?,
+            Some(_) => {}
+        }
+        Ok(())
+    }
+
+    /// Removes the collider of a removed component or despawned entity.
+    pub(crate) fn remove_collider(&mut self, entity: Entity) -> Result<(), StormError> {
+        if let (Some(handle), Some(field)) = (self.colliders.remove(&entity), &mut self.field) {
+            field.remove_collider(handle)?;
+        }
+        Ok(())
     }
 
     /// Applies a changed emitter component: area, rate, soft cap, a larger budget.
