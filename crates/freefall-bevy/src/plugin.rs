@@ -177,6 +177,11 @@ fn sync_colliders(
         }
     }
     for (entity, collider, at) in &colliders {
+        // A just-spawned entity's `GlobalTransform` is still the identity (propagation runs
+        // after these systems): wait a frame rather than put the collider at the origin.
+        if at.is_added() {
+            continue;
+        }
         let changed = collider.is_changed() || at.is_changed();
         if let Err(e) = storm.sync_collider(entity, &collider, &at, changed) {
             storm.report(e);

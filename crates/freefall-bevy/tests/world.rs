@@ -9,7 +9,7 @@ use bevy::time::TimeUpdateStrategy;
 use freefall_bevy::freefall::core::glam as ff;
 use freefall_bevy::freefall::core::runtime::{Phase, RuntimeError};
 use freefall_bevy::freefall::core::synthesis::Preset;
-use freefall_bevy::freefall::core::world::WorldError;
+use freefall_bevy::freefall::core::world::{Collider, WorldError};
 use freefall_bevy::{
     FreefallPlugin, PetalCollider, PetalEmitter, PetalGround, PetalKindSpec, PetalStorm,
     StormBuilder, StormError, Wind,
@@ -125,8 +125,12 @@ fn petals_rest_on_a_moving_table_and_never_end_inside_it() {
         app.update();
         let storm = storm_of(&app);
         let field = storm.field().expect("field");
-        assert_eq!(field.colliders().len(), 1);
-        let (_, collider) = field.colliders()[0];
+        // The collider joins once its transform has propagated (the second frame), at its
+        // entity's pose, not at the origin.
+        assert_eq!(field.colliders().len(), usize::from(frame > 0));
+        let Some(&(_, collider)) = field.colliders().first() else {
+            continue;
+        };
         for (_, p) in live(storm) {
             max_inside = max_inside.max(-collider.signed_distance(p));
         }
@@ -136,6 +140,25 @@ fn petals_rest_on_a_moving_table_and_never_end_inside_it() {
         "a petal was {max_inside} m inside the table"
     );
     let storm = storm_of(&app);
+    let at = app
+        .world()
+        .get::<Transform>(table)
+        .expect("table")
+        .translation;
+    match storm.field().expect("field").colliders()[0].1 {
+        Collider::Cuboid {
+            center,
+            half_extents,
+            ..
+        } => {
+            // The box's size comes back through the pose matrix: equal to rounding.
+            assert_eq!(center.to_array(), at.to_array());
+            for (got, want) in half_extents.to_array().into_iter().zip(half.to_array()) {
+                assert!((got - want).abs() < 1e-6, "half extent {got}, not {want}");
+            }
+        }
+        other => panic!("the table became {other:?}"),
+    }
     let on_top = live(storm)
         .into_iter()
         .filter(|(phase, p)| *phase == Phase::Resting && (p.y - 1.05).abs() < 1e-3)
