@@ -45,6 +45,47 @@ pub enum TimeStepping {
     PerFrame,
 }
 
+impl TimeStepping {
+    /// Slices a frame of `dt` seconds (> 0, finite) into sub-steps: returns their count and
+    /// length and updates `pending`, the [`TimeStepping::Fixed`] accumulator. A frame that
+    /// owes more than `max_substeps` sub-steps runs `max_substeps` longer ones instead (the
+    /// stall rule of [`super::PetalField::step`]). The one implementation shared by the field
+    /// and by [`super::SubStepClock`], so a GPU backend slices time exactly as the CPU does.
+    pub(crate) fn slice(
+        self,
+        dt: f32,
+        max_substep: f32,
+        max_substeps: u32,
+        pending: &mut f64,
+    ) -> (u32, f32) {
+        let max = max_substeps;
+        match self {
+            TimeStepping::PerFrame => {
+                let wanted = (dt / max_substep).ceil();
+                let count = if wanted >= max as f32 {
+                    max
+                } else {
+                    (wanted as u32).max(1)
+                };
+                (count, dt / count as f32)
+            }
+            TimeStepping::Fixed => {
+                let h = max_substep;
+                let owed = *pending + dt as f64;
+                let whole = (owed / h as f64).floor();
+                if whole > max as f64 {
+                    *pending = 0.0;
+                    (max, (owed / max as f64) as f32)
+                } else {
+                    // max(0): the quotient may round up by an ulp.
+                    *pending = (owed - whole * h as f64).max(0.0);
+                    (whole as u32, h)
+                }
+            }
+        }
+    }
+}
+
 /// Everything a [`super::PetalField`] is built from, except the motions and the wind.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FieldConfig {

@@ -7,7 +7,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::burst::Kick;
-use super::config::{FieldConfig, TimeStepping};
+use super::config::FieldConfig;
 use super::contact::ContactRules;
 use super::emitter::{EmitterArea, EmitterState};
 use super::error::RuntimeError;
@@ -285,31 +285,10 @@ impl PetalField {
         if dt == 0.0 {
             return Ok(());
         }
-        let max = self.config.max_substeps;
-        let (substeps, h) = match self.config.stepping {
-            TimeStepping::PerFrame => {
-                let wanted = (dt / self.config.max_substep).ceil();
-                let substeps = if wanted >= max as f32 {
-                    max
-                } else {
-                    (wanted as u32).max(1)
-                };
-                (substeps, dt / substeps as f32)
-            }
-            TimeStepping::Fixed => {
-                let h = self.config.max_substep;
-                let pending = self.pending + dt as f64;
-                let whole = (pending / h as f64).floor();
-                if whole > max as f64 {
-                    self.pending = 0.0;
-                    (max, (pending / max as f64) as f32)
-                } else {
-                    // max(0): the quotient may round up by an ulp.
-                    self.pending = (pending - whole * h as f64).max(0.0);
-                    (whole as u32, h)
-                }
-            }
-        };
+        let c = &self.config;
+        let (substeps, h) = c
+            .stepping
+            .slice(dt, c.max_substep, c.max_substeps, &mut self.pending);
         for _ in 0..substeps {
             self.spawn(h);
             self.apply_kicks(h);

@@ -382,30 +382,9 @@ impl SubStepClock {
         if dt == 0.0 {
             return Ok(none);
         }
-        let max = self.max_substeps;
-        let (count, h) = match self.stepping {
-            TimeStepping::PerFrame => {
-                let wanted = (dt / self.max_substep).ceil();
-                let count = if wanted >= max as f32 {
-                    max
-                } else {
-                    (wanted as u32).max(1)
-                };
-                (count, dt / count as f32)
-            }
-            TimeStepping::Fixed => {
-                let h = self.max_substep;
-                let pending = self.pending + dt as f64;
-                let whole = (pending / h as f64).floor();
-                if whole > max as f64 {
-                    self.pending = 0.0;
-                    (max, (pending / max as f64) as f32)
-                } else {
-                    self.pending = (pending - whole * h as f64).max(0.0);
-                    (whole as u32, h)
-                }
-            }
-        };
+        let (count, h) =
+            self.stepping
+                .slice(dt, self.max_substep, self.max_substeps, &mut self.pending);
         let steps = SubSteps {
             count,
             h,
