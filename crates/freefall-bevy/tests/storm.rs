@@ -31,7 +31,8 @@ use freefall_bevy::{
 };
 
 /// Frame length of every test app, s.
-const FRAME: f64 = 1.0 / 60.0;
+mod common;
+use common::{simulation_app, FRAME};
 /// Image size of the reference frame.
 const SIZE: (u32, u32) = (480, 320);
 /// Mean ΔE allowed over the whole image (1 ≈ just noticeable).
@@ -63,23 +64,6 @@ fn storm(seed: u64) -> PetalStorm {
         })
         .build()
         .expect("storm")
-}
-
-/// An app without a renderer, stepping `FRAME` per update.
-fn simulation_app(storm: PetalStorm) -> App {
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        FreefallPlugin::simulation_only(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
-        FRAME,
-    )))
-    .insert_resource(storm);
-    app.finish();
-    app.cleanup();
-    app
 }
 
 fn run(app: &mut App, frames: usize) {

@@ -2,21 +2,19 @@
 //! raised ground at its height, rest on a moving table's top and never end inside it, and
 //! bad shapes come back as the plugin's errors.
 
-use std::time::Duration;
-
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
 use freefall_bevy::freefall::core::glam as ff;
 use freefall_bevy::freefall::core::runtime::{Phase, RuntimeError};
 use freefall_bevy::freefall::core::synthesis::Preset;
 use freefall_bevy::freefall::core::world::{Collider, WorldError};
 use freefall_bevy::{
-    FreefallPlugin, PetalCollider, PetalEmitter, PetalGround, PetalKindSpec, PetalStorm,
-    StormBuilder, StormError, Wind,
+    PetalCollider, PetalEmitter, PetalGround, PetalKindSpec, PetalStorm, StormBuilder, StormError,
+    Wind,
 };
 
 /// Frame length, s.
-const FRAME: f64 = 1.0 / 60.0;
+mod common;
+use common::simulation_app;
 
 /// A builder with one petal kind (two falls from 4 m) in still air.
 fn builder() -> StormBuilder {
@@ -30,22 +28,6 @@ fn builder() -> StormBuilder {
         .expect("petal kind");
     // Landed petals stay long enough to be counted.
     builder.wind(Wind::Still).ground_timings(30.0, 1.0)
-}
-
-fn simulation_app(storm: PetalStorm) -> App {
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        FreefallPlugin::simulation_only(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
-        FRAME,
-    )))
-    .insert_resource(storm);
-    app.finish();
-    app.cleanup();
-    app
 }
 
 fn storm_of(app: &App) -> &PetalStorm {
