@@ -86,7 +86,8 @@ pub struct PetalField {
     pub(super) world: Surroundings,
     pub(super) emitters: Vec<EmitterState>,
     pub(super) time: f64,
-    /// Frame time received but not yet simulated ([`TimeStepping::Fixed`]), seconds.
+    /// Frame time received but not yet simulated (under
+    /// [`TimeStepping::Fixed`](super::TimeStepping::Fixed)), seconds.
     pub(super) pending: f64,
     pub(super) substeps: u64,
     pub(super) cursors: Vec<Cursor>,
@@ -257,8 +258,8 @@ impl PetalField {
     /// `dt` = 0 does nothing (a paused game or a zero time scale); a `dt` that is negative,
     /// NaN or infinite is [`RuntimeError::InvalidTimeStep`] and leaves the field untouched.
     ///
-    /// With [`TimeStepping::Fixed`] (the default) the field runs in sub-steps of exactly
-    /// `max_substep` seconds (1/60 s by default) from an accumulator: `dt` is added to the
+    /// With [`TimeStepping::Fixed`](super::TimeStepping::Fixed) (the default) the field runs
+    /// in sub-steps of exactly `max_substep` seconds (1/60 s by default) from an accumulator: `dt` is added to the
     /// pending time, each whole sub-step in it is run and the remainder waits for the next
     /// call ([`PetalField::pending_time`]). Contract: as long as no call has more than
     /// `max_substeps` whole sub-steps pending, the state after a sequence of calls depends
@@ -266,8 +267,8 @@ impl PetalField {
     /// frames of 1/60 s and 300 of 1/30 s end bit-identical, whatever the thread count.
     /// The instances then lag the sum of the `dt`s by less than one sub-step.
     ///
-    /// With [`TimeStepping::PerFrame`] a frame is split into ⌈dt / max_substep⌉ equal
-    /// sub-steps instead and nothing stays pending.
+    /// With [`TimeStepping::PerFrame`](super::TimeStepping::PerFrame) a frame is split into
+    /// ⌈dt / max_substep⌉ equal sub-steps instead and nothing stays pending.
     ///
     /// Stalls: a call owing more than `max_substeps` sub-steps (a window drag, a breakpoint)
     /// runs `max_substeps` equal, longer sub-steps covering all the time owed, so a stall
@@ -538,8 +539,8 @@ impl PetalField {
     }
 
     /// Frame time received but not simulated yet, seconds: under
-    /// [`TimeStepping::Fixed`], less than one sub-step; 0 under
-    /// [`TimeStepping::PerFrame`].
+    /// [`TimeStepping::Fixed`](super::TimeStepping::Fixed), less than one sub-step; 0 under
+    /// [`TimeStepping::PerFrame`](super::TimeStepping::PerFrame).
     pub fn pending_time(&self) -> f64 {
         self.pending
     }
