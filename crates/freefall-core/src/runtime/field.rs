@@ -259,9 +259,9 @@ impl PetalField {
     /// NaN or infinite is [`RuntimeError::InvalidTimeStep`] and leaves the field untouched.
     ///
     /// With [`TimeStepping::Fixed`](super::TimeStepping::Fixed) (the default) the field runs
-    /// in sub-steps of exactly `max_substep` seconds (1/60 s by default) from an accumulator: `dt` is added to the
-    /// pending time, each whole sub-step in it is run and the remainder waits for the next
-    /// call ([`PetalField::pending_time`]). Contract: as long as no call has more than
+    /// in sub-steps of exactly `max_substep` seconds (1/60 s by default) from an
+    /// accumulator: `dt` is added to the pending time, each whole sub-step in it is run and
+    /// the remainder waits for the next call ([`PetalField::pending_time`]). Contract: as long as no call has more than
     /// `max_substeps` whole sub-steps pending, the state after a sequence of calls depends
     /// only on the number of sub-steps run, ⌊Σ dt / max_substep⌋ (summed in f64), so 600
     /// frames of 1/60 s and 300 of 1/30 s end bit-identical, whatever the thread count.
