@@ -40,6 +40,7 @@
 //! not offered: [`GpuUpdate`] owns its field, so nothing can be applied to the CPU copy
 //! behind the GPU's back.
 
+use crate::scene_renderer::create_buffer;
 use bytemuck::{Pod, Zeroable};
 use freefall_core::runtime::{GpuTables, Instance, PetalField, Phase, RuntimeError, SubStepClock};
 use freefall_core::wind::{GpuWind, Medium};
@@ -221,20 +222,6 @@ fn whole(binding: u32, b: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
     }
 }
 
-fn zeroed(
-    device: &wgpu::Device,
-    label: &str,
-    size: u64,
-    usage: wgpu::BufferUsages,
-) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size: size.max(16),
-        usage: usage | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    })
-}
-
 /// What the shader does not model of `field`'s world: it lands petals on the level ground
 /// y = 0 only, has no colliders and no pick-up, and samples the air's wind for every kind.
 fn unsupported_world(field: &PetalField) -> Option<&'static str> {
@@ -323,7 +310,7 @@ impl GpuUpdate {
             bytemuck::bytes_of(&wind.params),
             uniform,
         );
-        let steps = zeroed(
+        let steps = create_buffer(
             device,
             "update steps",
             STEP_SLOT * u64::from(max_substeps),
@@ -366,20 +353,20 @@ impl GpuUpdate {
             storage,
         );
         let emitter_count = tables.field.emitter_count;
-        let increments = zeroed(
+        let increments = create_buffer(
             device,
             "spawn increments",
             8 * u64::from(emitter_count),
             storage,
         );
-        let runs = zeroed(
+        let runs = create_buffer(
             device,
             "emitter runs",
             16 * u64::from(emitter_count),
             storage,
         );
-        let petals = zeroed(device, "petal state", n * PETAL_STATE_BYTES, storage);
-        let slots = zeroed(
+        let petals = create_buffer(device, "petal state", n * PETAL_STATE_BYTES, storage);
+        let slots = create_buffer(
             device,
             "slot phases",
             n * 8,
@@ -669,7 +656,7 @@ impl GpuUpdate {
             ty: wgpu::QueryType::Timestamp,
             count: 2,
         });
-        let resolve = zeroed(
+        let resolve = create_buffer(
             device,
             "update timestamp resolve",
             16,

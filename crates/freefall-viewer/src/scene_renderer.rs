@@ -107,7 +107,8 @@ const SKY_HORIZON: [f32; 4] = [0.72, 0.78, 0.86, 0.0];
 const GROUND_COLOR: [f32; 4] = [0.20, 0.30, 0.11, 0.0];
 const FOG_DENSITY: f32 = 0.012;
 
-fn create_buffer(
+/// An empty buffer of `size` bytes (at least 16) that can also be written (`COPY_DST`).
+pub(crate) fn create_buffer(
     device: &wgpu::Device,
     label: &str,
     size: u64,
