@@ -179,14 +179,14 @@ impl PetalField {
         if self.kicks.is_empty() {
             return;
         }
-        let (phases, counts, placements) = (&self.phases, &self.spawn_counts, &mut self.placements);
+        let (phases, counts, petals) = (&self.phases, &self.spawn_counts, &mut self.petals);
         self.kicks.retain_mut(|k| {
             let i = k.slot as usize;
             if phases[i] != phase::FALLING || counts[i] != k.generation {
                 return false;
             }
             let decay = (-h / k.tau).exp();
-            placements[i].base += k.velocity * (k.tau * (1.0 - decay));
+            petals.update_placement(i, |p| p.base += k.velocity * (k.tau * (1.0 - decay)));
             k.velocity *= decay;
             k.velocity.length_squared() > KICK_REST_SPEED * KICK_REST_SPEED
         });

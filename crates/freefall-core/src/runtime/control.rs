@@ -5,7 +5,7 @@
 use super::emitter::{check_soft_cap, EmitterArea, EmitterConfig, EmitterState};
 use super::error::RuntimeError;
 use super::field::{PetalField, MAX_TOTAL_BUDGET};
-use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
+use super::state::{phase, HIDDEN};
 
 /// How [`PetalField::kill`] removes a petal.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -33,13 +33,13 @@ impl PetalField {
         match how {
             Removal::Immediate => {
                 self.phases[slot] = phase::DEAD;
-                self.placements[slot].timer = 0.0;
+                self.petals.update_placement(slot, |p| p.timer = 0.0);
                 self.instances[slot] = HIDDEN;
             }
             Removal::Fade => {
                 if life != phase::FADING {
                     self.phases[slot] = phase::FADING;
-                    self.placements[slot].timer = 0.0;
+                    self.petals.update_placement(slot, |p| p.timer = 0.0);
                 }
             }
         }
@@ -139,10 +139,7 @@ impl PetalField {
     fn insert_slots(&mut self, at: usize, extra: usize) -> Result<(), RuntimeError> {
         let capacity = self.instances.len() + extra;
         let oom = |_| RuntimeError::OutOfMemory("the petal arrays");
-        self.cursors.try_reserve_exact(extra).map_err(oom)?;
-        self.placements.try_reserve_exact(extra).map_err(oom)?;
         self.phases.try_reserve_exact(extra).map_err(oom)?;
-        self.holds.try_reserve_exact(extra).map_err(oom)?;
         self.spawn_counts.try_reserve_exact(extra).map_err(oom)?;
         self.instances.try_reserve_exact(extra).map_err(oom)?;
         self.born.try_reserve_exact(extra).map_err(oom)?;
@@ -152,10 +149,12 @@ impl PetalField {
         fn insert<T: Clone>(v: &mut Vec<T>, at: usize, extra: usize, value: T) {
             v.splice(at..at, std::iter::repeat_n(value, extra));
         }
-        insert(&mut self.cursors, at, extra, Cursor::default());
-        insert(&mut self.placements, at, extra, Placement::default());
+        // Last of the reservations (nothing has moved yet if it fails); then the rest.
+        let len = self.instances.len();
+        self.petals
+            .try_insert(len, at, extra)
+            .ok_or(RuntimeError::OutOfMemory("the petal arrays"))?;
         insert(&mut self.phases, at, extra, phase::DEAD);
-        insert(&mut self.holds, at, extra, WindHold::STALE);
         insert(&mut self.spawn_counts, at, extra, 0);
         insert(&mut self.instances, at, extra, HIDDEN);
         insert(&mut self.born, at, extra, 0.0);

@@ -14,7 +14,7 @@ use super::error::RuntimeError;
 use super::instance::Instance;
 use super::motion_library::{MotionLibrary, PetalKindId};
 use super::rng::SpawnRng;
-use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
+use super::state::{phase, Cursor, Petals, Placement, WindHold, HIDDEN};
 use super::step::{advance_chunk, Chunk, SubStep};
 use super::surroundings::Surroundings;
 use crate::wind::{FluidWind, Medium, StillAir, WindSource};
@@ -23,6 +23,7 @@ use crate::world::FlatGround;
 /// Petals per parallel task. Large enough that rayon's per-task cost (~1 µs) is small
 /// against the work (~4096 × 10 ns), small enough to balance 1M petals over many cores.
 const CHUNK: usize = 4096;
+const _: () = assert!(CHUNK % 4 == 0, "a chunk is whole quads");
 
 /// How many slots past the emitter's round-robin cursor a spawn looks for a free one.
 const SPAWN_PROBE: u32 = 64;
@@ -90,10 +91,9 @@ pub struct PetalField {
     /// [`TimeStepping::Fixed`](super::TimeStepping::Fixed)), seconds.
     pub(super) pending: f64,
     pub(super) substeps: u64,
-    pub(super) cursors: Vec<Cursor>,
-    pub(super) placements: Vec<Placement>,
+    /// Hot state of every slot (cursor, placement, wind hold), four slots to a quad.
+    pub(super) petals: Petals,
     pub(super) phases: Vec<u8>,
-    pub(super) holds: Vec<WindHold>,
     pub(super) spawn_counts: Vec<u32>,
     pub(super) instances: Vec<Instance>,
     /// Field time of each slot's latest spawn, seconds (cold; never read by the kernel).
@@ -141,10 +141,8 @@ impl PetalField {
             total += e.budget as u64;
         }
         let n = total as usize;
+        let petals = Petals::try_new(n).ok_or(RuntimeError::OutOfMemory("the petal arrays"))?;
         let arrays = (
-            reserved(n)?,
-            reserved(n)?,
-            reserved(n)?,
             reserved(n)?,
             reserved(n)?,
             reserved(n)?,
@@ -161,15 +159,13 @@ impl PetalField {
             time: 0.0,
             pending: 0.0,
             substeps: 0,
-            cursors: filled(arrays.0, Cursor::default(), n),
-            placements: filled(arrays.1, Placement::default(), n),
-            phases: filled(arrays.2, phase::DEAD, n),
-            holds: filled(arrays.3, WindHold::STALE, n),
-            spawn_counts: filled(arrays.4, 0, n),
-            instances: filled(arrays.5, HIDDEN, n),
-            born: filled(arrays.6, 0.0, n),
-            slot_kinds: filled(arrays.7, 0, n),
-            kicks: arrays.8,
+            petals,
+            phases: filled(arrays.0, phase::DEAD, n),
+            spawn_counts: filled(arrays.1, 0, n),
+            instances: filled(arrays.2, HIDDEN, n),
+            born: filled(arrays.3, 0.0, n),
+            slot_kinds: filled(arrays.4, 0, n),
+            kicks: arrays.5,
             nonfinite_wind: AtomicU64::new(0),
         })
     }
@@ -240,9 +236,7 @@ impl PetalField {
         self.born.fill(0.0);
         self.slot_kinds.fill(0);
         self.kicks.clear();
-        self.holds.fill(WindHold::STALE);
-        self.cursors.fill(Cursor::default());
-        self.placements.fill(Placement::default());
+        self.petals.clear();
         self.phases.fill(phase::DEAD);
         self.spawn_counts.fill(0);
         self.instances.fill(HIDDEN);
@@ -445,20 +439,23 @@ impl PetalField {
         let rate = 1.0 / size.sqrt();
         // Mean descent speed of this petal's motion: lengths scale by s, times by √s.
         let descent = drop * rate / clip.duration;
-        self.cursors[i] = Cursor {
-            clip: clip_index,
-            t: t0,
-            rate,
-            size,
-        };
+        self.petals.set_cursor(
+            i,
+            &Cursor {
+                clip: clip_index,
+                t: t0,
+                rate,
+                size,
+            },
+        );
         self.instances[i] = Instance {
             position: release.to_array(),
             scale: kind.length * size,
             rotation: (placement.yaw() * rotation).to_array(),
             tint: kind.tint,
         };
-        self.placements[i] = placement;
-        self.holds[i] = WindHold::STALE;
+        self.petals.set_placement(i, &placement);
+        self.petals.set_hold(i, &WindHold::STALE);
         self.phases[i] = phase::FALLING;
         self.born[i] = self.time;
         self.slot_kinds[i] = kind_id as u32;
@@ -495,26 +492,23 @@ impl PetalField {
             noise_reference_speed: noise.reference_speed,
             nonfinite_wind: &self.nonfinite_wind,
         };
-        self.cursors
-            .par_chunks_mut(CHUNK)
-            .zip(self.placements.par_chunks_mut(CHUNK))
+        // CHUNK is a multiple of four: chunk k's slots are exactly its quads' lanes (the
+        // last quad of the last chunk padded with lanes past the field).
+        self.petals
+            .quads_mut()
+            .par_chunks_mut(CHUNK / 4)
             .zip(self.phases.par_chunks_mut(CHUNK))
-            .zip(self.holds.par_chunks_mut(CHUNK))
             .zip(self.instances.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(
-                |(k, ((((cursors, placements), phases), holds), instances))| {
-                    let chunk = Chunk {
-                        first: k * CHUNK,
-                        cursors,
-                        placements,
-                        phases,
-                        holds,
-                        instances,
-                    };
-                    advance_chunk(&step, chunk)
-                },
-            );
+            .for_each(|(k, ((quads, phases), instances))| {
+                let chunk = Chunk {
+                    first: k * CHUNK,
+                    quads,
+                    phases,
+                    instances,
+                };
+                advance_chunk(&step, chunk)
+            });
         self.world.changed = false;
     }
 

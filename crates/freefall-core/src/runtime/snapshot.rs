@@ -27,10 +27,8 @@ impl Clone for PetalField {
             time: self.time,
             pending: self.pending,
             substeps: self.substeps,
-            cursors: self.cursors.clone(),
-            placements: self.placements.clone(),
+            petals: self.petals.clone(),
             phases: self.phases.clone(),
-            holds: self.holds.clone(),
             spawn_counts: self.spawn_counts.clone(),
             instances: self.instances.clone(),
             born: self.born.clone(),
@@ -49,10 +47,8 @@ impl Clone for PetalField {
         self.time = source.time;
         self.pending = source.pending;
         self.substeps = source.substeps;
-        self.cursors.clone_from(&source.cursors);
-        self.placements.clone_from(&source.placements);
+        self.petals.clone_from(&source.petals);
         self.phases.clone_from(&source.phases);
-        self.holds.clone_from(&source.holds);
         self.spawn_counts.clone_from(&source.spawn_counts);
         self.instances.clone_from(&source.instances);
         self.born.clone_from(&source.born);

@@ -1,8 +1,13 @@
-//! The per-petal structure-of-arrays streams. Each stream is one array indexed by petal;
-//! fields that the kernel always touches together share a record so one cache line serves
-//! them, and cold data (spawn counters) lives in its own array. An airborne petal's hot
-//! state is 65 bytes (cursor 16, placement 24, wind hold 24, phase 1) besides its 48-byte
-//! `Instance`.
+//! The per-petal hot state, stored four petals to a [`Quad`]: one four-float array per
+//! field (an array of structures of arrays), so the kernel loads each field of four petals
+//! with one aligned 16-byte load into an SSE register, with no transposes, and the whole
+//! state is one stream for the hardware prefetcher and one slice to split among threads.
+//! An airborne petal's hot state is 64 bytes (a quarter of a 256-byte quad) plus its
+//! one-byte phase (its own array, which the cold code scans) and its 48-byte `Instance`.
+//!
+//! [`Cursor`], [`Placement`] and [`WindHold`] are a petal's fields as plain values: what the
+//! spawning, the contact rules and the other cold code read and write, one petal at a time,
+//! through [`Petals`].
 
 use glam::{Quat, Vec3};
 
@@ -87,8 +92,11 @@ impl WindHold {
     };
 
     /// Whether this hold must be refreshed before use: w is +0.0, the bits of
-    /// [`WindHold::STALE`] (an integer compare; no hold is ever given w = −0.0).
+    /// [`WindHold::STALE`] (an integer compare; no hold is ever given w = −0.0). The kernel
+    /// tests four lanes of a [`Quad`] at a time (a float compare with zero: the same test,
+    /// as w is never −0.0).
     #[inline]
+    #[cfg(test)]
     pub(crate) fn is_stale(&self) -> bool {
         self.tilt[2].to_bits() == 0
     }
@@ -97,6 +105,196 @@ impl WindHold {
 impl Default for WindHold {
     fn default() -> Self {
         WindHold::STALE
+    }
+}
+
+/// The hot state of four consecutive slots (4k … 4k + 3): one array of four per field,
+/// lane j for slot 4k + j. 256 bytes, four cache lines, 16-byte aligned so each field of
+/// the four loads as one SSE register. All zeros is four free slots with stale holds
+/// (`Cursor`, `Placement` and `WindHold::STALE` are all zeros).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(16))]
+pub(crate) struct Quad {
+    /// [`Cursor::clip`].
+    pub(crate) clip: [u32; 4],
+    /// [`Cursor::t`].
+    pub(crate) t: [f32; 4],
+    /// [`Cursor::rate`].
+    pub(crate) rate: [f32; 4],
+    /// [`Cursor::size`].
+    pub(crate) size: [f32; 4],
+    /// [`Placement::base`], x, y and z.
+    pub(crate) base: [[f32; 4]; 3],
+    /// [`Placement::yaw_sin_half`].
+    pub(crate) yaw_sin_half: [f32; 4],
+    /// [`Placement::yaw_cos_half`].
+    pub(crate) yaw_cos_half: [f32; 4],
+    /// [`Placement::timer`].
+    pub(crate) timer: [f32; 4],
+    /// [`WindHold::velocity`], x, y and z.
+    pub(crate) wind: [[f32; 4]; 3],
+    /// [`WindHold::tilt`]: x, z and w.
+    pub(crate) tilt: [[f32; 4]; 3],
+}
+
+const _: () = assert!(std::mem::size_of::<Quad>() == 256);
+
+impl Quad {
+    /// Lane `j`'s cursor.
+    #[inline]
+    pub(crate) fn cursor(&self, j: usize) -> Cursor {
+        Cursor {
+            clip: self.clip[j],
+            t: self.t[j],
+            rate: self.rate[j],
+            size: self.size[j],
+        }
+    }
+
+    /// Sets lane `j`'s cursor.
+    #[inline]
+    pub(crate) fn set_cursor(&mut self, j: usize, c: &Cursor) {
+        self.clip[j] = c.clip;
+        self.t[j] = c.t;
+        self.rate[j] = c.rate;
+        self.size[j] = c.size;
+    }
+
+    /// Lane `j`'s placement.
+    #[inline]
+    pub(crate) fn placement(&self, j: usize) -> Placement {
+        Placement {
+            base: Vec3::new(self.base[0][j], self.base[1][j], self.base[2][j]),
+            yaw_sin_half: self.yaw_sin_half[j],
+            yaw_cos_half: self.yaw_cos_half[j],
+            timer: self.timer[j],
+        }
+    }
+
+    /// Sets lane `j`'s placement.
+    #[inline]
+    pub(crate) fn set_placement(&mut self, j: usize, p: &Placement) {
+        (self.base[0][j], self.base[1][j], self.base[2][j]) = (p.base.x, p.base.y, p.base.z);
+        self.yaw_sin_half[j] = p.yaw_sin_half;
+        self.yaw_cos_half[j] = p.yaw_cos_half;
+        self.timer[j] = p.timer;
+    }
+
+    /// Lane `j`'s wind hold.
+    #[inline]
+    pub(crate) fn hold(&self, j: usize) -> WindHold {
+        WindHold {
+            velocity: Vec3::new(self.wind[0][j], self.wind[1][j], self.wind[2][j]),
+            tilt: [self.tilt[0][j], self.tilt[1][j], self.tilt[2][j]],
+        }
+    }
+
+    /// Sets lane `j`'s wind hold.
+    #[inline]
+    pub(crate) fn set_hold(&mut self, j: usize, h: &WindHold) {
+        let v = h.velocity;
+        (self.wind[0][j], self.wind[1][j], self.wind[2][j]) = (v.x, v.y, v.z);
+        (self.tilt[0][j], self.tilt[1][j], self.tilt[2][j]) = (h.tilt[0], h.tilt[1], h.tilt[2]);
+    }
+
+    /// Copies lane `from` of `src` into lane `to` of `self`.
+    fn copy_lane(&mut self, to: usize, src: &Quad, from: usize) {
+        self.set_cursor(to, &src.cursor(from));
+        self.set_placement(to, &src.placement(from));
+        self.set_hold(to, &src.hold(from));
+    }
+}
+
+/// The hot state of every slot, four to a [`Quad`] (the last one padded with free lanes):
+/// slot i is lane i % 4 of quad i / 4. Cold code reads and writes one petal's fields as
+/// values ([`Cursor`], [`Placement`], [`WindHold`]); the kernel works on whole quads.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Petals {
+    quads: Vec<Quad>,
+}
+
+impl Petals {
+    /// Number of quads for `n` slots.
+    fn quads_for(n: usize) -> usize {
+        n.div_ceil(4)
+    }
+
+    /// State for `n` free slots, or `None` if the memory is not there.
+    pub(crate) fn try_new(n: usize) -> Option<Self> {
+        let mut quads = Vec::new();
+        quads.try_reserve_exact(Self::quads_for(n)).ok()?;
+        quads.resize(Self::quads_for(n), Quad::default());
+        Some(Petals { quads })
+    }
+
+    /// Every slot free again.
+    pub(crate) fn clear(&mut self) {
+        self.quads.fill(Quad::default());
+    }
+
+    /// The quads, for the kernel.
+    pub(crate) fn quads_mut(&mut self) -> &mut [Quad] {
+        &mut self.quads
+    }
+
+    /// Slot `i`'s cursor.
+    #[inline]
+    pub(crate) fn cursor(&self, i: usize) -> Cursor {
+        self.quads[i / 4].cursor(i % 4)
+    }
+
+    /// Sets slot `i`'s cursor.
+    pub(crate) fn set_cursor(&mut self, i: usize, c: &Cursor) {
+        self.quads[i / 4].set_cursor(i % 4, c);
+    }
+
+    /// Slot `i`'s placement.
+    #[inline]
+    pub(crate) fn placement(&self, i: usize) -> Placement {
+        self.quads[i / 4].placement(i % 4)
+    }
+
+    /// Sets slot `i`'s placement.
+    pub(crate) fn set_placement(&mut self, i: usize, p: &Placement) {
+        self.quads[i / 4].set_placement(i % 4, p);
+    }
+
+    /// Changes slot `i`'s placement with `f`.
+    pub(crate) fn update_placement(&mut self, i: usize, f: impl FnOnce(&mut Placement)) {
+        let mut p = self.placement(i);
+        f(&mut p);
+        self.set_placement(i, &p);
+    }
+
+    /// Slot `i`'s wind hold.
+    pub(crate) fn hold(&self, i: usize) -> WindHold {
+        self.quads[i / 4].hold(i % 4)
+    }
+
+    /// Sets slot `i`'s wind hold.
+    pub(crate) fn set_hold(&mut self, i: usize, h: &WindHold) {
+        self.quads[i / 4].set_hold(i % 4, h);
+    }
+
+    /// Inserts `extra` free slots before slot `at` of the `len` there are. The memory is
+    /// reserved first: on failure the state is as it was.
+    pub(crate) fn try_insert(&mut self, len: usize, at: usize, extra: usize) -> Option<()> {
+        let quads = Self::quads_for(len + extra);
+        self.quads
+            .try_reserve_exact(quads.saturating_sub(self.quads.len()))
+            .ok()?;
+        self.quads.resize(quads, Quad::default());
+        // Move slots at.. up by `extra`, last first, then free the gap.
+        for i in (at..len).rev() {
+            let (to, from) = (i + extra, i);
+            let src = self.quads[from / 4];
+            self.quads[to / 4].copy_lane(to % 4, &src, from % 4);
+        }
+        let free = Quad::default();
+        for i in at..at + extra {
+            self.quads[i / 4].copy_lane(i % 4, &free, 0);
+        }
+        Some(())
     }
 }
 
@@ -111,6 +309,58 @@ pub(crate) const HIDDEN: Instance = Instance {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A distinct cursor, placement and hold for slot label `k`.
+    fn petal(k: u32) -> (Cursor, Placement, WindHold) {
+        let f = k as f32;
+        (
+            Cursor {
+                clip: k,
+                t: f + 0.25,
+                rate: f + 0.5,
+                size: f + 0.75,
+            },
+            Placement {
+                base: Vec3::new(f, -f, 2.0 * f),
+                yaw_sin_half: f + 0.1,
+                yaw_cos_half: f + 0.2,
+                timer: f + 0.3,
+            },
+            WindHold {
+                velocity: Vec3::new(3.0 * f, f - 1.0, 0.5),
+                tilt: [f, f + 1.0, f + 2.0],
+            },
+        )
+    }
+
+    #[test]
+    fn inserting_slots_moves_every_field_of_the_slots_after() {
+        // Every split of 4 and not of 4: at and extra from 0 to 6 in a field of 7.
+        for at in 0..=7 {
+            for extra in 0..=6 {
+                let len = 7;
+                let mut petals = Petals::try_new(len).unwrap();
+                for i in 0..len {
+                    let (c, p, h) = petal(i as u32 + 1);
+                    petals.set_cursor(i, &c);
+                    petals.set_placement(i, &p);
+                    petals.set_hold(i, &h);
+                }
+                petals.try_insert(len, at, extra).unwrap();
+                for i in 0..len + extra {
+                    let got = (petals.cursor(i), petals.placement(i), petals.hold(i));
+                    let expect = if i < at {
+                        petal(i as u32 + 1)
+                    } else if i < at + extra {
+                        (Cursor::default(), Placement::default(), WindHold::STALE)
+                    } else {
+                        petal((i - extra) as u32 + 1)
+                    };
+                    assert_eq!(got, expect, "at {at} extra {extra} slot {i}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn yaw_rotate_matches_quaternion_rotation() {

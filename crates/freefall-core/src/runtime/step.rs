@@ -4,45 +4,46 @@
 //! position only, so the result does not depend on how petals are split into chunks or
 //! threads.
 //!
-//! A batch of [`BATCH`] slots goes through four passes (issue 15), each its own function so
-//! its loop keeps its pointers in registers:
+//! The hot state is stored four petals to a [`Quad`], one four-float array per field
+//! (issue 15), so the kernel reads and writes a field of four petals with one aligned SSE
+//! load or store (glam's `Vec4` on baseline SSE2, no `unsafe`). A batch of [`BATCH`] slots
+//! goes through three passes:
 //!
-//! 1. [`gather_due`]: which airborne petals are due a wind refresh, their positions
-//!    compacted branch-free; one wind call for all of them, then [`refresh`] turns the
-//!    samples into holds (velocity + eq 5.11 tilt, four gusts at a time);
-//! 2. [`lifecycle`], per slot (scalar, branchy): for an airborne petal the wind carry, the
-//!    motion clock and its loop, and the pose-table lookup with the linear interpolation
-//!    of offset and rotation (one 64-byte interval record: start + delta · a), which go
-//!    into [`Lanes`] as four-float records (one store each). Resting and fading petals, a
-//!    few per cent, go through [`rest`] and [`fade`], out of line;
-//! 3. [`Lanes::pose`], four petals at a time in SSE registers (glam's `Vec4` and `Mat4` on
-//!    baseline SSE2, no `unsafe`): the lane records, and the base point, yaw, size and tilt
-//!    read straight from each petal's state records (not copied into lanes by pass 2),
-//!    transposed into per-field vectors, the nlerp normalisation, the yaw rotation of the
-//!    offset, the two quaternion products tilt · yaw · q written out for the zero
-//!    components of a yaw and of a tilt, the results transposed back;
-//! 4. [`land_and_write`], per airborne petal: `contact::land` (the one place that decides
-//!    a landing, on the ground or a collider) for a petal low enough to touch anything,
-//!    the flight-time limit, and the instance write.
+//! 1. [`gather_due`]: which petals are due a wind refresh (airborne ones, and resting ones
+//!    when pick-up is on), their positions compacted branch-free; one wind call for all of
+//!    them, then [`refresh`] turns the samples into holds (velocity + eq 5.11 tilt, four
+//!    gusts at a time) and [`hand_out`] stores the airborne petals' new holds in their
+//!    quads;
+//! 2. [`fall`], per quad with any airborne petal, all four lanes at once whatever their
+//!    phase (the results are kept for the airborne lanes only): the wind carry, the motion
+//!    clock (its loop, rare, per lane), the pose-table lookup with the linear interpolation
+//!    of offset and rotation (one 64-byte interval record per lane: start + delta · a), the
+//!    nlerp normalisation, the yaw rotation of the offset, the two quaternion products
+//!    tilt · yaw · q written out for the zero components of a yaw and of a tilt; then per
+//!    airborne lane `contact::land` (the one place that decides a landing, on the ground or
+//!    a collider) for a petal low enough to touch anything, the flight-time limit, and the
+//!    instance write;
+//! 3. the resting and fading lanes of the same quad, a few per cent, one at a time through
+//!    [`rest`] and [`fade`], out of line.
 //!
-//! The lane-wide passes compute each petal with the same operations in the same order as a
-//! scalar evaluation, so the output does not depend on where a petal falls in a group of
-//! four (or on the batch, chunk or thread).
+//! The lane-wide arithmetic computes each petal with the same operations in the same order
+//! as a scalar evaluation, so the output does not depend on where a petal falls in a
+//! quad, on the other lanes' phases, or on the batch, chunk or thread.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{BVec4A, Mat4, Vec3, Vec4};
 
 use super::contact::{self, ContactRules};
 use super::fluid;
 use super::instance::Instance;
-use super::motion_library::MotionLibrary;
-use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
+use super::motion_library::{Clip, MotionLibrary};
+use super::state::{phase, Cursor, Placement, Quad, WindHold, HIDDEN};
 use super::tilt::gust_tilt4;
 use crate::wind::{WindSample, WindSource};
 
-/// Petals per batch: one wind-sampling call and one pass of the lane arrays ([`Lanes`],
-/// ~8 KiB, plus ~5 KiB of positions and samples: all of it stays in L1).
+/// Petals per batch: one wind-sampling call (~11 KiB of positions, samples and holds: all
+/// of it stays in L1). A multiple of four: a batch is whole quads.
 pub(crate) const BATCH: usize = 128;
 
 /// Everything the kernel needs that is the same for every petal in a sub-step.
@@ -72,14 +73,22 @@ pub(crate) struct SubStep<'a> {
     pub(crate) nonfinite_wind: &'a AtomicU64,
 }
 
-/// The mutable streams of one chunk (all slices the same length), starting at slot `first`.
+/// The mutable state of one chunk of slots, starting at slot `first` (a multiple of four):
+/// slot `first + i` is `phases[i]`, `instances[i]` and lane i % 4 of `quads[i / 4]`
+/// (`quads` has ⌈len / 4⌉ entries; lanes past the end are padding).
 pub(crate) struct Chunk<'a> {
     pub(crate) first: usize,
-    pub(crate) cursors: &'a mut [Cursor],
-    pub(crate) placements: &'a mut [Placement],
+    pub(crate) quads: &'a mut [Quad],
     pub(crate) phases: &'a mut [u8],
-    pub(crate) holds: &'a mut [WindHold],
     pub(crate) instances: &'a mut [Instance],
+}
+
+impl Chunk<'_> {
+    /// Slot `i`'s clip index.
+    #[inline]
+    pub(crate) fn clip(&self, i: usize) -> u32 {
+        self.quads[i / 4].clip[i % 4]
+    }
 }
 
 /// Advances one chunk of petals by `step.h`, in batches of [`BATCH`].
@@ -91,11 +100,9 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
     // Zeroed once per chunk, reused by every batch.
     let mut scratch = Scratch {
         positions: [Vec3::ZERO; BATCH],
-        takes: [false; BATCH],
+        due_slots: [0; BATCH],
+        sample_of: [NO_SAMPLE; BATCH],
         wind: [WindSample::default(); BATCH],
-        gusts: [[0.0; BATCH]; 3],
-        fresh: [WindHold::STALE; BATCH],
-        lanes: Lanes::default(),
     };
     let len = chunk.phases.len();
     let mut start = 0;
@@ -105,10 +112,8 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
             step,
             Chunk {
                 first: chunk.first + start,
-                cursors: &mut chunk.cursors[start..end],
-                placements: &mut chunk.placements[start..end],
+                quads: &mut chunk.quads[start / 4..end.div_ceil(4)],
                 phases: &mut chunk.phases[start..end],
-                holds: &mut chunk.holds[start..end],
                 instances: &mut chunk.instances[start..end],
             },
             &mut scratch,
@@ -121,231 +126,74 @@ pub(crate) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
 struct Scratch {
     /// Positions of the petals due a wind sample (pass 1).
     positions: [Vec3; BATCH],
-    /// Per slot of the batch: whether it is airborne and due a sample (pass 1).
-    takes: [bool; BATCH],
+    /// Their slots in the batch.
+    due_slots: [u8; BATCH],
+    /// Per slot of the batch: for a resting petal that takes a sample (pick-up on), which
+    /// one; [`NO_SAMPLE`] for every other slot (pass 3 puts it back after use).
+    sample_of: [u8; BATCH],
     /// Their samples.
     wind: [WindSample; BATCH],
-    /// The gusts of those samples (zero where a sample was not finite), one array per
-    /// component, for the four-wide tilt.
-    gusts: [[f32; BATCH]; 3],
-    /// The holds made from them, in the same order.
-    fresh: [WindHold; BATCH],
-    lanes: Lanes,
 }
 
-/// The airborne petals of one batch, entry k for slot `slot[k]` of the batch: pass 2
-/// writes the table's interpolated offset and rotation as four-float records (one store
-/// each), pass 3 reads them four petals at a time, transposed into per-field SSE registers,
-/// with the rest of its inputs read straight from the petals' state records, and writes
-/// the world pose back into `q` and `offset` for pass 4 to copy out whole.
-struct Lanes {
-    slot: [u8; BATCH],
-    /// Interpolated (not yet normalised) motion rotation x y z w; after pass 3 the world
-    /// rotation.
-    q: [[f32; 4]; BATCH],
-    /// Interpolated motion offset x y z (metres, before size and yaw; the fourth entry is
-    /// the table's unused one); after pass 3 the world position.
-    offset: [[f32; 4]; BATCH],
-}
+/// [`Scratch::sample_of`] of a slot without a sample.
+const NO_SAMPLE: u8 = u8::MAX;
+const _: () = assert!(
+    BATCH <= NO_SAMPLE as usize,
+    "a sample index is below NO_SAMPLE"
+);
 
-impl Default for Lanes {
-    fn default() -> Self {
-        Lanes {
-            slot: [0; BATCH],
-            q: [[0.0; 4]; BATCH],
-            offset: [[0.0; 4]; BATCH],
-        }
-    }
-}
-
-const _: () = assert!(BATCH <= u8::MAX as usize + 1, "slot indices are u8");
 const _: () = assert!(BATCH.is_power_of_two(), "indices are masked with BATCH - 1");
+const _: () = assert!(BATCH % 4 == 0, "a batch is whole quads");
 
-/// What pass 3 reads of one petal's state (written by pass 2 a whole batch earlier, so the
-/// 16-byte loads that span its smaller stores find them in the cache, not in the store
-/// buffer): base point + sin ψ/2 (the first 16 bytes of a [`Placement`]), cos ψ/2, the size
-/// factor, and the eq 5.11 tilt as [·, x, z, w] (the last 16 bytes of a [`WindHold`]; the
-/// first entry is the held wind's z, unused).
-struct PoseState {
-    base_sin: Vec4,
-    yaw_cos: f32,
-    size: f32,
-    tilt: Vec4,
+/// The first slot of a batch starting at slot `first` that re-samples the wind in this
+/// sub-step by the refresh clock: slot i re-samples when (i + substep) is a multiple of the
+/// refresh interval (staggered, so each sub-step samples an even share), and so does every
+/// `wind_refresh`-th slot after it. A petal with a stale hold (just spawned) samples at
+/// once, whatever the clock says.
+fn first_due(step: &SubStep<'_>, first: usize) -> usize {
+    let interval = step.wind_refresh as u64;
+    let phase = (first as u64 + step.substep) % interval;
+    ((interval - phase) % interval) as usize
 }
 
-impl PoseState {
-    #[inline(always)]
-    fn read(cursor: &Cursor, placement: &Placement, hold: &WindHold) -> Self {
-        let b = placement.base;
-        let [tx, tz, tw] = hold.tilt;
-        PoseState {
-            base_sin: Vec4::new(b.x, b.y, b.z, placement.yaw_sin_half),
-            yaw_cos: placement.yaw_cos_half,
-            size: cursor.size,
-            tilt: Vec4::new(hold.velocity.z, tx, tz, tw),
-        }
-    }
-}
-
-impl Lanes {
-    /// Pass 3 over the first `m` lanes of batch `b` (rounded up to a multiple of four; the
-    /// lanes past `m` hold leftovers whose results nobody reads): world position into
-    /// `offset`, world rotation (tilt · yaw · normalised q) into `q`. Four petals at a time:
-    /// each group's four-float records are transposed into one `Vec4` per field (glam's
-    /// SSE2 `Mat4::transpose`, shuffles), the arithmetic runs on those, and the results are
-    /// transposed back. The operations and their order are those of the per-petal formulas,
-    /// so every lane gets the same bits as a scalar evaluation.
-    #[inline(never)]
-    fn pose(&mut self, b: &Chunk<'_>, m: usize) {
-        let full = (
-            <&[Cursor; BATCH]>::try_from(&*b.cursors),
-            <&[Placement; BATCH]>::try_from(&*b.placements),
-            <&[WindHold; BATCH]>::try_from(&*b.holds),
-        );
-        if let (Ok(cursors), Ok(placements), Ok(holds)) = full {
-            // A whole batch (all but the last of a field whose size is not a multiple of
-            // the batch): every slot is in it, the masked index spares the bounds checks.
-            self.pose_with(m, |slot| {
-                let i = slot as usize & (BATCH - 1);
-                PoseState::read(&cursors[i], &placements[i], &holds[i])
-            });
-        } else {
-            let len = b.phases.len().min(BATCH);
-            if len == 0 {
-                return;
-            }
-            let (cursors, placements) = (&b.cursors[..len], &b.placements[..len]);
-            let holds = &b.holds[..len];
-            // A leftover lane's slot may be past this shorter batch: any slot will do.
-            self.pose_with(m, |slot| {
-                let i = (slot as usize).min(len - 1);
-                PoseState::read(&cursors[i], &placements[i], &holds[i])
-            });
-        }
-    }
-
-    /// [`Lanes::pose`] with `state(slot)` reading a petal's [`PoseState`].
-    #[inline(always)]
-    fn pose_with(&mut self, m: usize, state: impl Fn(u8) -> PoseState) {
-        let groups = m.div_ceil(4).min(BATCH / 4);
-        let one = Vec4::ONE;
-        for g in 0..groups {
-            let k = 4 * g;
-            let lanes4 = |a: &[[f32; 4]; BATCH]| {
-                Mat4::from_cols_array_2d(&[a[k], a[k + 1], a[k + 2], a[k + 3]]).transpose()
-            };
-            let state = |j: usize| state(self.slot[k + j]);
-            let p = [state(0), state(1), state(2), state(3)];
-            let states4 = |f: fn(&PoseState) -> Vec4| {
-                Mat4::from_cols(f(&p[0]), f(&p[1]), f(&p[2]), f(&p[3])).transpose()
-            };
-            // nlerp: normalise the interpolated rotation.
-            let q = lanes4(&self.q);
-            let (x, y, z, w) = (q.x_axis, q.y_axis, q.z_axis, q.w_axis);
-            let inv = one / (x * x + y * y + z * z + w * w).sqrt();
-            let (x, y, z, w) = (x * inv, y * inv, z * inv, w * inv);
-            // yaw · q with yaw = (0, s, 0, c).
-            let base_sin = states4(|p| p.base_sin);
-            let s = base_sin.w_axis;
-            let c = Vec4::new(p[0].yaw_cos, p[1].yaw_cos, p[2].yaw_cos, p[3].yaw_cos);
-            let rx = c * x + s * z;
-            let ry = c * y + s * w;
-            let rz = c * z - s * x;
-            let rw = c * w - s * y;
-            // tilt · (yaw · q) with tilt = (a, 0, b, d).
-            let tilt = states4(|p| p.tilt);
-            let (a, b, d) = (tilt.y_axis, tilt.z_axis, tilt.w_axis);
-            let rotation = Mat4::from_cols(
-                d * rx + a * rw - b * ry,
-                d * ry - a * rz + b * rx,
-                d * rz + a * ry + b * rw,
-                d * rw - a * rx - b * rz,
-            )
-            .transpose();
-            // base + R_ψ(s · offset).
-            let cos = c * c - s * s;
-            let sin = 2.0 * s * c;
-            let offset = lanes4(&self.offset);
-            let size = Vec4::new(p[0].size, p[1].size, p[2].size, p[3].size);
-            let (px, py, pz) = (
-                offset.x_axis * size,
-                offset.y_axis * size,
-                offset.z_axis * size,
-            );
-            let position = Mat4::from_cols(
-                base_sin.x_axis + (cos * px + sin * pz),
-                base_sin.y_axis + py,
-                base_sin.z_axis + (-sin * px + cos * pz),
-                Vec4::ZERO,
-            )
-            .transpose();
-            for (j, (r, p)) in rotation
-                .to_cols_array_2d()
-                .into_iter()
-                .zip(position.to_cols_array_2d())
-                .enumerate()
-            {
-                self.q[k + j] = r;
-                self.offset[k + j] = p;
-            }
-        }
-    }
-}
-
-/// Which slots re-sample the wind in this sub-step: slot i when (i + substep) is a
-/// multiple of the refresh interval (staggered, so each sub-step samples an even share), or
-/// at once when its hold is stale (just spawned). Walks the slots of a batch in order
-/// without a division per petal.
-#[derive(Clone, Copy)]
-pub(crate) struct RefreshClock {
-    phase: u32,
-    interval: u32,
-}
-
-impl RefreshClock {
-    pub(crate) fn new(step: &SubStep<'_>, first: usize) -> Self {
-        let interval = step.wind_refresh;
-        RefreshClock {
-            phase: ((first as u64 + step.substep) % interval as u64) as u32,
-            interval,
-        }
-    }
-
-    /// Whether the current slot is due, then moves to the next slot.
-    #[inline]
-    pub(crate) fn tick(&mut self, hold: &WindHold) -> bool {
-        let due = (self.phase == 0) | hold.is_stale();
-        self.phase += 1;
-        if self.phase == self.interval {
-            self.phase = 0;
-        }
-        due
-    }
-}
-
-/// Pass 1: which slots of batch `b` sample the wind now (`takes`), and their positions, in
-/// slot order, at the front of `positions`; returns how many. Branch-free compaction: every
-/// position is read and written at the end of the list, which only advances for a due
-/// petal. The dense, in-order reads let the hardware prefetcher stream the instance buffer
-/// (a sparse read of every 4th one stalled on it). Its own function: inlined into the
-/// batch, its loop lost its registers to the other passes.
+/// Pass 1: the slots of batch `b` that sample the wind now (of the phases in `wanted`), and
+/// their positions, at the front of `due_slots` and `positions`; returns how many. First
+/// those the refresh clock picks (every `wind_refresh`-th slot from [`first_due`], written
+/// branch-free: the list only advances for a wanted phase), then those with a stale hold
+/// that the clock did not pick (a spawn; found four slots at a time). The samples do not
+/// depend on their order in the list (a wind source samples each point on its own).
 #[inline(never)]
 fn gather_due(
-    mut clock: RefreshClock,
+    step: &SubStep<'_>,
     wanted: u8,
     b: &Chunk<'_>,
     positions: &mut [Vec3; BATCH],
-    takes: &mut [bool; BATCH],
+    due_slots: &mut [u8; BATCH],
 ) -> usize {
     let len = b.phases.len().min(BATCH);
-    let (phases, holds, instances) = (&b.phases[..len], &b.holds[..len], &b.instances[..len]);
+    let (phases, instances) = (&b.phases[..len], &b.instances[..len]);
+    let interval = step.wind_refresh as usize;
+    let start = first_due(step, b.first);
     let mut due = 0;
-    for i in 0..len {
-        let take = clock.tick(&holds[i]) & contact::wants_wind(wanted, phases[i]);
+    for i in (start..len).step_by(interval) {
         // due ≤ i < BATCH here, so the mask changes nothing; it spares a bounds check.
         positions[due & (BATCH - 1)] = Vec3::from_array(instances[i].position);
-        due += take as usize;
-        takes[i] = take;
+        due_slots[due & (BATCH - 1)] = i as u8;
+        due += contact::wants_wind(wanted, phases[i]) as usize;
+    }
+    for (g, quad) in b.quads.iter().enumerate().take(len.div_ceil(4)) {
+        // Stale holds (w = +0.0; no hold is ever given w = −0.0), bit j for lane j.
+        let mut stale = Vec4::from_array(quad.tilt[2]).cmpeq(Vec4::ZERO).bitmask();
+        while stale != 0 {
+            let i = 4 * g + stale.trailing_zeros() as usize;
+            stale &= stale - 1;
+            let by_clock = i >= start && (i - start) % interval == 0;
+            if i < len && !by_clock && contact::wants_wind(wanted, phases[i]) {
+                positions[due & (BATCH - 1)] = Vec3::from_array(instances[i].position);
+                due_slots[due & (BATCH - 1)] = i as u8;
+                due += 1;
+            }
+        }
     }
     due
 }
@@ -353,113 +201,275 @@ fn gather_due(
 fn advance_batch(step: &SubStep<'_>, mut b: Chunk<'_>, scratch: &mut Scratch) {
     let Scratch {
         positions,
-        takes,
+        due_slots,
+        sample_of,
         wind,
-        gusts,
-        fresh,
-        lanes,
     } = scratch;
-    // Pass 1: gather the positions of airborne petals due a wind refresh; sample them in
-    // one call.
-    let clock = RefreshClock::new(step, b.first);
-    let due = gather_due(clock, contact::wind_phases(step), &b, positions, takes);
+    // Pass 1: gather the positions of the petals due a wind refresh; sample them in one
+    // call; the airborne ones get their new holds.
+    let due = gather_due(step, contact::wind_phases(step), &b, positions, due_slots);
     let nonfinite = if due > 0 {
-        fluid::sample_batch(step, &b, &positions[..due], &mut wind[..due]);
-        refresh(step, &wind[..due], gusts, fresh)
+        fluid::sample_batch(
+            step,
+            &b,
+            &due_slots[..due],
+            &positions[..due],
+            &mut wind[..due],
+        );
+        refresh(step, &mut b, &due_slots[..due], &mut wind[..due], sample_of)
     } else {
         0
     };
-    // Pass 2: lifecycle per slot; airborne petals fill the lanes.
-    let m = lifecycle(step, &mut b, takes, wind, fresh, lanes);
-    // Pass 3: the pose arithmetic, lane-wide.
-    lanes.pose(&b, m);
-    // Pass 4: landing, flight-time limit, instance write.
-    land_and_write(step, &mut b, lanes, m);
+    // Passes 2 and 3, quad by quad: the whole quads through fixed-size views (no bounds
+    // checks), then the last, short one of a field whose size is not a multiple of four.
+    let len = b.phases.len().min(BATCH);
+    let whole = len / 4;
+    let (phases, rest_phases) = b.phases[..len].split_at_mut(4 * whole);
+    let (instances, rest_instances) = b.instances[..len].split_at_mut(4 * whole);
+    let (quads, rest_quads) = b.quads.split_at_mut(whole);
+    let each = quads
+        .iter_mut()
+        .zip(phases.chunks_exact_mut(4))
+        .zip(instances.chunks_exact_mut(4));
+    for (g, ((quad, phases), instances)) in each.enumerate() {
+        let life = [phases[0], phases[1], phases[2], phases[3]];
+        let at = &mut sample_of[(4 * g) & (BATCH - 1)..];
+        advance_quad(step, quad, life, phases, instances, at, wind);
+    }
+    if let Some(quad) = rest_quads.first_mut() {
+        let mut life = [phase::DEAD; 4];
+        life[..rest_phases.len()].copy_from_slice(rest_phases);
+        let at = &mut sample_of[(4 * whole) & (BATCH - 1)..];
+        advance_quad(step, quad, life, rest_phases, rest_instances, at, wind);
+    }
     if nonfinite > 0 {
         step.nonfinite_wind.fetch_add(nonfinite, Ordering::Relaxed);
     }
 }
 
-/// Pass 2 over batch `b`: the lifecycle of every slot (resting, fading, dying); an airborne
-/// petal is carried by its wind (the fresh hold if it sampled in pass 1), its clock
-/// advanced and looped, its pose interpolated from the table, and its inputs to pass 3
-/// written to lane `m`. Returns the number of lanes filled.
-#[inline(never)]
-fn lifecycle(
+/// Passes 2 and 3 for one quad whose lanes' phases are `life` (a lane past the end of the
+/// field is `DEAD`; `phases` and `instances` hold only the lanes in the field), with
+/// `sample_of` from the quad's first slot on.
+#[inline(always)]
+fn advance_quad(
     step: &SubStep<'_>,
-    b: &mut Chunk<'_>,
-    takes: &[bool; BATCH],
+    quad: &mut Quad,
+    life: [u8; 4],
+    phases: &mut [u8],
+    instances: &mut [Instance],
+    sample_of: &mut [u8],
     wind: &[WindSample; BATCH],
-    fresh: &[WindHold; BATCH],
-    lanes: &mut Lanes,
-) -> usize {
-    let h = step.h;
-    let library = step.library;
-    let mut next_wind = 0;
-    let mut m = 0;
-    let len = b.phases.len().min(BATCH);
-    let (cursors, placements) = (&mut b.cursors[..len], &mut b.placements[..len]);
-    let (phases, holds) = (&mut b.phases[..len], &mut b.holds[..len]);
-    let (instances, takes) = (&mut b.instances[..len], &takes[..len]);
-    for i in 0..len {
-        let (cursor, placement, life) = (&mut cursors[i], &mut placements[i], &mut phases[i]);
-        let (hold, inst) = (&mut holds[i], &mut instances[i]);
-        match *life {
-            phase::FALLING => {
-                // The hold and the base point go through locals, written back once (pass
-                // 3 reads them back a batch later, when the stores have left the store
-                // buffer).
-                let held = if takes[i] {
-                    // next_wind < due ≤ BATCH: the mask changes nothing, it spares a
-                    // bounds check (as for the lane index below).
-                    let fresh = fresh[next_wind & (BATCH - 1)];
-                    next_wind += 1;
-                    *hold = fresh;
-                    fresh
-                } else {
-                    *hold
-                };
-                // p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀)): explicit in the wind, exact
-                // in f.
-                let mut base = placement.base + held.velocity * h;
-                placement.timer += h;
-                let clip = &library.clips[cursor.clip as usize];
-                cursor.t += h * cursor.rate;
-                if cursor.t >= clip.duration {
-                    // Past the end of the clip: keep playing it from the start, moved on by
-                    // its net displacement so the position stays continuous.
-                    let loops = (cursor.t / clip.duration).floor();
-                    cursor.t -= loops * clip.duration;
-                    if !(cursor.t >= 0.0 && cursor.t < clip.duration) {
-                        cursor.t = 0.0; // f32 rounding at the boundary
-                    }
-                    base += placement.yaw_rotate(clip.loop_offset * (cursor.size * loops));
-                }
-                placement.base = base;
-                let (offset, q) = library.pose_lerp(clip, cursor.t);
-                // m ≤ i < BATCH.
-                let k = m & (BATCH - 1);
-                lanes.slot[k] = i as u8;
-                lanes.q[k] = q.to_array();
-                lanes.offset[k] = offset.to_array();
-                m += 1;
-            }
-            phase::RESTING => {
-                // `takes[i]` for a resting petal means pick-up is on and its wind is due.
-                let gust = takes[i].then(|| {
-                    next_wind += 1;
-                    wind[next_wind - 1]
-                });
-                rest(step, gust, cursor, placement, life, hold, inst);
-            }
-            phase::FADING => fade(step, cursor, placement, life, inst),
-            _ => {}
+) {
+    // Bit j set for an airborne lane j, and for a resting or fading one.
+    let mut airborne = 0;
+    let mut others = 0;
+    for (j, &p) in life.iter().enumerate() {
+        airborne |= ((p == phase::FALLING) as u32) << j;
+        others |= ((p == phase::RESTING || p == phase::FADING) as u32) << j;
+    }
+    if airborne != 0 {
+        fall(step, quad, airborne, phases, instances);
+    }
+    while others != 0 {
+        let j = others.trailing_zeros() as usize;
+        others &= others - 1;
+        let (Some(life), Some(inst)) = (phases.get_mut(j), instances.get_mut(j)) else {
+            break;
+        };
+        if *life == phase::RESTING {
+            // A sample for a resting petal means pick-up is on and its wind is due.
+            let gust = sample_of.get_mut(j).and_then(|k| {
+                let sample = wind.get(*k as usize).copied();
+                *k = NO_SAMPLE;
+                sample
+            });
+            let (cursor, mut placement, mut hold) =
+                (quad.cursor(j), quad.placement(j), quad.hold(j));
+            rest(step, gust, &cursor, &mut placement, life, &mut hold, inst);
+            quad.set_placement(j, &placement);
+            quad.set_hold(j, &hold);
+        } else {
+            let mut placement = quad.placement(j);
+            fade(step, &quad.cursor(j), &mut placement, life, inst);
+            quad.set_placement(j, &placement);
         }
     }
-    m
 }
 
-/// A resting petal's sub-step (pass 2, out of line: rare next to the falling ones, and
+/// Rotates `(x, z)` by the yaw ψ given as sin ψ/2 and cos ψ/2, lane-wide.
+#[inline(always)]
+fn yaw_rotate4(s: Vec4, c: Vec4, x: Vec4, z: Vec4) -> (Vec4, Vec4) {
+    let cos = c * c - s * s;
+    let sin = 2.0 * s * c;
+    (cos * x + sin * z, -sin * x + cos * z)
+}
+
+/// Pass 2 for one quad: the airborne lanes (bit j of `airborne` set for lane j) carried
+/// by their held wind, their clocks advanced and looped, their poses looked up and turned
+/// into the world pose, then landed or timed out and written to `instances` (lane j is
+/// `instances[j]`; there are fewer than four at the end of a field). The other lanes are
+/// computed too, all four lanes in SSE registers, and their results dropped: their state
+/// is stored back as it was.
+#[inline(always)]
+fn fall(
+    step: &SubStep<'_>,
+    q: &mut Quad,
+    airborne: u32,
+    phases: &mut [u8],
+    instances: &mut [Instance],
+) {
+    let library = step.library;
+    // Every lane's clip index is a valid one (a free slot keeps its last, or 0).
+    let clips = [
+        &library.clips[q.clip[0] as usize],
+        &library.clips[q.clip[1] as usize],
+        &library.clips[q.clip[2] as usize],
+        &library.clips[q.clip[3] as usize],
+    ];
+    // The state, stored back at once (the later stages read it from the quad, so few
+    // registers stay live across the lookup).
+    advance_clock(step, q, &clips, airborne);
+    // The pose-table lookup per lane (for a lane that is not airborne, its t may be past its
+    // clip: the lookup clamps the index, and the result is dropped).
+    let (o0, r0) = library.pose_lerp(clips[0], q.t[0]);
+    let (o1, r1) = library.pose_lerp(clips[1], q.t[1]);
+    let (o2, r2) = library.pose_lerp(clips[2], q.t[2]);
+    let (o3, r3) = library.pose_lerp(clips[3], q.t[3]);
+    // base + R_ψ(s · offset).
+    let om = Mat4::from_cols(o0, o1, o2, o3).transpose();
+    let size = Vec4::from_array(q.size);
+    let (px, py, pz) = (om.x_axis * size, om.y_axis * size, om.z_axis * size);
+    let s = Vec4::from_array(q.yaw_sin_half);
+    let c = Vec4::from_array(q.yaw_cos_half);
+    let (wx, wz) = yaw_rotate4(s, c, px, pz);
+    let y = Vec4::from_array(q.base[1]) + py;
+    let position = Mat4::from_cols(
+        Vec4::from_array(q.base[0]) + wx,
+        y,
+        Vec4::from_array(q.base[2]) + wz,
+        Vec4::ZERO,
+    )
+    .transpose();
+    // A petal above `clear_height` cannot touch anything: it skips `contact::land`.
+    let high = y.cmpgt(Vec4::splat(step.contact.clear_height())).bitmask();
+    // nlerp: normalise the interpolated rotation.
+    let qm = Mat4::from_cols(r0, r1, r2, r3).transpose();
+    let (x, y, z, w) = (qm.x_axis, qm.y_axis, qm.z_axis, qm.w_axis);
+    let inv = Vec4::ONE / (x * x + y * y + z * z + w * w).sqrt();
+    let (x, y, z, w) = (x * inv, y * inv, z * inv, w * inv);
+    // yaw · q with yaw = (0, s, 0, c).
+    let rx = c * x + s * z;
+    let ry = c * y + s * w;
+    let rz = c * z - s * x;
+    let rw = c * w - s * y;
+    // tilt · (yaw · q) with tilt = (a, 0, b, d).
+    let a = Vec4::from_array(q.tilt[0]);
+    let b = Vec4::from_array(q.tilt[1]);
+    let d = Vec4::from_array(q.tilt[2]);
+    let rotation = Mat4::from_cols(
+        d * rx + a * rw - b * ry,
+        d * ry - a * rz + b * rx,
+        d * rz + a * ry + b * rw,
+        d * rw - a * rx - b * rz,
+    )
+    .transpose();
+    let rows = [
+        (position.x_axis, rotation.x_axis),
+        (position.y_axis, rotation.y_axis),
+        (position.z_axis, rotation.z_axis),
+        (position.w_axis, rotation.w_axis),
+    ];
+    // Landing, the flight-time limit, and the instance write, per airborne lane.
+    let timed_out = Vec4::from_array(q.timer)
+        .cmpge(Vec4::splat(step.max_flight_time))
+        .bitmask()
+        & airborne;
+    if airborne & high == 0b1111 && timed_out == 0 {
+        // The common case: four petals in the air, none near anything, none timed out.
+        if let Ok(four) = <&mut [Instance; 4]>::try_from(&mut *instances) {
+            for (inst, (p, r)) in four.iter_mut().zip(rows) {
+                inst.position = [p.x, p.y, p.z];
+                inst.rotation = r.to_array();
+            }
+            return;
+        }
+    }
+    for (j, (life, inst)) in phases.iter_mut().zip(instances.iter_mut()).enumerate() {
+        if airborne & (1 << j) == 0 {
+            continue;
+        }
+        let (p, r) = rows[j];
+        if high & (1 << j) != 0 {
+            inst.position = [p.x, p.y, p.z];
+            inst.rotation = r.to_array();
+            if timed_out & (1 << j) != 0 {
+                *life = phase::FADING;
+                q.timer[j] = 0.0;
+            }
+        } else {
+            let mut placement = q.placement(j);
+            land_near(step, &mut placement, life, inst, p.truncate(), r.to_array());
+            q.set_placement(j, &placement);
+        }
+    }
+}
+
+/// The first stage of [`fall`]: the airborne lanes (bit j of `airborne`) carried by their
+/// held wind and their motion clocks advanced and looped, stored back into `q`; the other
+/// lanes are computed too and stored back unchanged.
+#[inline(always)]
+fn advance_clock(step: &SubStep<'_>, q: &mut Quad, clips: &[&Clip; 4], airborne: u32) {
+    let keep = BVec4A::new(
+        airborne & 1 != 0,
+        airborne & 2 != 0,
+        airborne & 4 != 0,
+        airborne & 8 != 0,
+    );
+    let h = Vec4::splat(step.h);
+    let old_t = Vec4::from_array(q.t);
+    let t = old_t + h * Vec4::from_array(q.rate);
+    q.t = Vec4::select(keep, t, old_t).to_array();
+    let old_timer = Vec4::from_array(q.timer);
+    q.timer = Vec4::select(keep, old_timer + h, old_timer).to_array();
+    // p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀)): explicit in the wind, exact in f.
+    for k in 0..3 {
+        let old = Vec4::from_array(q.base[k]);
+        let new = old + Vec4::from_array(q.wind[k]) * h;
+        q.base[k] = Vec4::select(keep, new, old).to_array();
+    }
+    let duration = Vec4::new(
+        clips[0].duration,
+        clips[1].duration,
+        clips[2].duration,
+        clips[3].duration,
+    );
+    let over = t.cmpge(duration).bitmask() & airborne;
+    if over != 0 {
+        loop_clips(q, clips, over);
+    }
+}
+
+/// The airborne lanes past the end of their clip (bit j of `over` for lane j; rare, out of
+/// line): each keeps playing its clip from the start, moved on by its net displacement so
+/// the position stays continuous.
+#[inline(never)]
+fn loop_clips(q: &mut Quad, clips: &[&Clip; 4], over: u32) {
+    for j in (0..4).filter(|&j| over & (1 << j) != 0) {
+        let clip = clips[j];
+        let mut t = q.t[j];
+        let loops = (t / clip.duration).floor();
+        t -= loops * clip.duration;
+        if !(t >= 0.0 && t < clip.duration) {
+            t = 0.0; // f32 rounding at the boundary
+        }
+        q.t[j] = t;
+        let mut placement = q.placement(j);
+        placement.base += placement.yaw_rotate(clip.loop_offset * (q.size[j] * loops));
+        q.set_placement(j, &placement);
+    }
+}
+
+/// A resting petal's sub-step (pass 3, out of line: rare next to the falling ones, and
 /// inlined it took the hot loop's registers): lifted, pushed or left to fall by
 /// `contact::unsettle`, else its rest clock runs and may start the fade.
 #[inline(never)]
@@ -482,7 +492,7 @@ fn rest(
     }
 }
 
-/// A fading petal's sub-step (pass 2, out of line like [`rest`]): kept out of colliders,
+/// A fading petal's sub-step (pass 3, out of line like [`rest`]): kept out of colliders,
 /// its alpha ramped down, hidden and freed at the end.
 #[inline(never)]
 fn fade(
@@ -506,35 +516,7 @@ fn fade(
     }
 }
 
-/// Pass 4 over the `m` lanes of batch `b`: `contact::land` (the one place that decides a
-/// landing, on the ground or a collider), the flight-time limit, and the instance write. A
-/// petal above [`ContactRules::clear_height`](contact::ContactRules::clear_height) cannot
-/// touch anything: it skips the call.
-#[inline(never)]
-fn land_and_write(step: &SubStep<'_>, b: &mut Chunk<'_>, lanes: &Lanes, m: usize) {
-    let len = b.phases.len().min(BATCH);
-    let (placements, phases) = (&mut b.placements[..len], &mut b.phases[..len]);
-    let instances = &mut b.instances[..len];
-    let clear = step.contact.clear_height();
-    for k in 0..m.min(BATCH) {
-        let i = lanes.slot[k] as usize;
-        // Every lane's slot is in the batch; one test for the three slices of that length.
-        if i >= len {
-            break;
-        }
-        let (placement, life, inst) = (&mut placements[i], &mut phases[i], &mut instances[i]);
-        let [x, y, z, _] = lanes.offset[k];
-        if y > clear {
-            inst.position = [x, y, z];
-            inst.rotation = lanes.q[k];
-            time_out(step, placement, life);
-        } else {
-            land_near(step, placement, life, inst, Vec3::new(x, y, z), lanes.q[k]);
-        }
-    }
-}
-
-/// Pass 4 for a petal that may touch the ground or a collider (out of line: most petals
+/// Pass 2 for a petal that may touch the ground or a collider (out of line: most petals
 /// are high above both).
 #[inline(never)]
 fn land_near(
@@ -572,48 +554,80 @@ fn time_out(step: &SubStep<'_>, placement: &mut Placement, life: &mut u8) {
     }
 }
 
-/// The holds made from the `wind` samples of the due petals, into `fresh` (same order): the
-/// velocity each is carried with and the eq 5.11 tilt (W·tanh(|u′|/u_ref) about up × u′, as
+/// The holds made from the `wind` samples of the due petals (at the batch's slots
+/// `due_slots`), stored into the quads of the airborne ones: the velocity each is carried
+/// with and the eq 5.11 tilt (W·tanh(|u′|/u_ref) about up × u′, as
 /// [`crate::wind::orientation_perturbation`] defines it; computed with the short forms of
-/// [`super::tilt`], four gusts at a time). A sample that is not finite counts as still air;
-/// returns how many there were.
+/// [`super::tilt`]), four samples at a time. For a resting one (pick-up on), which sample
+/// is its own goes into `sample_of`. A sample that is not finite counts as still air (and
+/// is replaced by it in `wind`); returns how many there were.
 fn refresh(
     step: &SubStep<'_>,
-    wind: &[WindSample],
-    gusts: &mut [[f32; BATCH]; 3],
-    fresh: &mut [WindHold; BATCH],
+    b: &mut Chunk<'_>,
+    due_slots: &[u8],
+    wind: &mut [WindSample],
+    sample_of: &mut [u8; BATCH],
 ) -> u64 {
-    let due = wind.len().min(BATCH);
-    let mut nonfinite = 0u64;
-    let [gx, gy, gz] = gusts;
-    for (k, sample) in wind[..due].iter().enumerate() {
-        let finite = sample.velocity.is_finite() && sample.gust.is_finite();
-        nonfinite += (!finite) as u64;
-        let sample = if finite {
-            *sample
-        } else {
-            WindSample::default()
+    let due = wind.len().min(due_slots.len()).min(BATCH);
+    let mut nonfinite = 0;
+    let noise = step.noise_max_angle > 0.0;
+    for (k0, group) in (0..due).step_by(4).zip(wind[..due].chunks_mut(4)) {
+        // The group's samples as one Vec4 per component (a short last group padded with
+        // still air, whose holds are not used).
+        let mut lanes = [WindSample::default(); 4];
+        lanes[..group.len()].copy_from_slice(group);
+        let column = |f: fn(&WindSample) -> f32| {
+            Vec4::new(f(&lanes[0]), f(&lanes[1]), f(&lanes[2]), f(&lanes[3]))
         };
-        fresh[k].velocity = sample.velocity;
-        (gx[k], gy[k], gz[k]) = (sample.gust.x, sample.gust.y, sample.gust.z);
-    }
-    if step.noise_max_angle > 0.0 {
-        // Whole groups of four; lanes past `due` hold leftovers, their holds are not used.
-        for k in (0..due.div_ceil(4) * 4).step_by(4) {
-            let lanes = |a: &[f32; BATCH]| Vec4::new(a[k], a[k + 1], a[k + 2], a[k + 3]);
-            let [x, z, w] = gust_tilt4(
-                [lanes(gx), lanes(gy), lanes(gz)],
-                step.noise_reference_speed,
-                step.noise_max_angle,
-            )
-            .map(|v| v.to_array());
-            for j in 0..4 {
-                fresh[k + j].tilt = [x[j], z[j], w[j]];
+        let v = [
+            column(|s| s.velocity.x),
+            column(|s| s.velocity.y),
+            column(|s| s.velocity.z),
+        ];
+        let g = [
+            column(|s| s.gust.x),
+            column(|s| s.gust.y),
+            column(|s| s.gust.z),
+        ];
+        let finite = v[0].is_finite_mask()
+            & v[1].is_finite_mask()
+            & v[2].is_finite_mask()
+            & g[0].is_finite_mask()
+            & g[1].is_finite_mask()
+            & g[2].is_finite_mask();
+        let bad = !finite.bitmask() & ((1 << group.len()) - 1);
+        let (v, g) = if bad == 0 {
+            (v, g)
+        } else {
+            nonfinite += bad.count_ones() as u64;
+            for (j, s) in group.iter_mut().enumerate() {
+                if bad & (1 << j) != 0 {
+                    *s = WindSample::default();
+                }
             }
-        }
-    } else {
-        for hold in &mut fresh[..due] {
-            hold.tilt = [0.0, 0.0, 1.0];
+            let zero = |x: Vec4| Vec4::select(finite, x, Vec4::ZERO);
+            (
+                [zero(v[0]), zero(v[1]), zero(v[2])],
+                [zero(g[0]), zero(g[1]), zero(g[2])],
+            )
+        };
+        let tilt = if noise {
+            gust_tilt4(g, step.noise_reference_speed, step.noise_max_angle)
+        } else {
+            [Vec4::ZERO, Vec4::ZERO, Vec4::ONE]
+        };
+        let v = [v[0].to_array(), v[1].to_array(), v[2].to_array()];
+        let tilt = [tilt[0].to_array(), tilt[1].to_array(), tilt[2].to_array()];
+        for (j, &slot) in due_slots[k0..].iter().take(group.len()).enumerate() {
+            let i = slot as usize;
+            if b.phases.get(i) == Some(&phase::FALLING) {
+                let q = &mut b.quads[i / 4];
+                let l = i % 4;
+                (q.wind[0][l], q.wind[1][l], q.wind[2][l]) = (v[0][j], v[1][j], v[2][j]);
+                (q.tilt[0][l], q.tilt[1][l], q.tilt[2][l]) = (tilt[0][j], tilt[1][j], tilt[2][j]);
+            } else {
+                sample_of[i & (BATCH - 1)] = (k0 + j) as u8;
+            }
         }
     }
     nonfinite

@@ -12,7 +12,7 @@ use std::sync::atomic::Ordering;
 use glam::Vec3;
 
 use super::instance::Instance;
-use super::state::{phase, Cursor, Placement, WindHold, HIDDEN};
+use super::state::{phase, Cursor, Placement, Quad, WindHold, HIDDEN};
 use super::step::{Chunk, SubStep};
 use super::tilt::{gust_tilt, tilt_quat};
 use crate::wind::WindSample;
@@ -42,14 +42,10 @@ pub(super) fn advance_chunk(step: &SubStep<'_>, chunk: Chunk<'_>) {
         let end = (start + BATCH).min(len);
         advance_batch(
             step,
-            Chunk {
-                first: chunk.first + start,
-                cursors: &mut chunk.cursors[start..end],
-                placements: &mut chunk.placements[start..end],
-                phases: &mut chunk.phases[start..end],
-                holds: &mut chunk.holds[start..end],
-                instances: &mut chunk.instances[start..end],
-            },
+            chunk.first + start,
+            &mut chunk.quads[start / 4..end.div_ceil(4)],
+            &mut chunk.phases[start..end],
+            &mut chunk.instances[start..end],
         );
         start = end;
     }
@@ -86,16 +82,24 @@ impl RefreshClock {
     }
 }
 
-fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
+/// One batch: `first` its first slot (a multiple of four), slot `first + i` lane i % 4 of
+/// `quads[i / 4]`. The per-slot state goes through the plain records, one slot at a time.
+fn advance_batch(
+    step: &SubStep<'_>,
+    first: usize,
+    quads: &mut [Quad],
+    phases: &mut [u8],
+    instances: &mut [Instance],
+) {
     // Gather the positions of airborne petals due a wind refresh; sample them in one call.
     let mut positions = [Vec3::ZERO; BATCH];
     let mut due = 0;
-    let mut clock = RefreshClock::new(step, b.first);
+    let mut clock = RefreshClock::new(step, first);
     // Branch-free compaction: every position is read and written at the end of the list,
     // which only advances for a due petal. The dense, in-order reads let the hardware
     // prefetcher stream the instance buffer (a sparse read of every 4th one stalled on it).
-    for ((&life, hold), inst) in b.phases.iter().zip(b.holds.iter()).zip(b.instances.iter()) {
-        let take = clock.tick(hold) & (life == phase::FALLING);
+    for (i, (&life, inst)) in phases.iter().zip(instances.iter()).enumerate() {
+        let take = clock.tick(&quads[i / 4].hold(i % 4)) & (life == phase::FALLING);
         positions[due.min(BATCH - 1)] = Vec3::from_array(inst.position);
         due += take as usize;
     }
@@ -107,15 +111,11 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
 
     let mut next_wind = 0;
     let mut nonfinite = 0u64;
-    let mut clock = RefreshClock::new(step, b.first);
-    for ((((cursor, placement), life), hold), inst) in b
-        .cursors
-        .iter_mut()
-        .zip(b.placements.iter_mut())
-        .zip(b.phases.iter_mut())
-        .zip(b.holds.iter_mut())
-        .zip(b.instances.iter_mut())
-    {
+    let mut clock = RefreshClock::new(step, first);
+    for (i, (life, inst)) in phases.iter_mut().zip(instances.iter_mut()).enumerate() {
+        let quad = &mut quads[i / 4];
+        let (mut c, mut p, mut w) = (quad.cursor(i % 4), quad.placement(i % 4), quad.hold(i % 4));
+        let (cursor, placement, hold) = (&mut c, &mut p, &mut w);
         let refresh_due = clock.tick(hold);
         match *life {
             phase::FALLING => {
@@ -151,6 +151,9 @@ fn advance_batch(step: &SubStep<'_>, b: Chunk<'_>) {
             }
             _ => {}
         }
+        quad.set_cursor(i % 4, &c);
+        quad.set_placement(i % 4, &p);
+        quad.set_hold(i % 4, &w);
     }
     if nonfinite > 0 {
         step.nonfinite_wind.fetch_add(nonfinite, Ordering::Relaxed);
@@ -330,11 +333,11 @@ mod tests {
                     *excuse = true;
                     continue;
                 }
-                if pa == super::phase::RESTING && fast.placements[slot].timer == 0.0 {
+                if pa == super::phase::RESTING && fast.petals.placement(slot).timer == 0.0 {
                     landed += 1;
                 }
                 if pa == super::phase::FADING
-                    && fast.placements[slot].timer == 0.0
+                    && fast.petals.placement(slot).timer == 0.0
                     && a.position[1] > 0.0
                 {
                     faded_in_air += 1;

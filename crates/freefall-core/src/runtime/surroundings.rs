@@ -197,9 +197,9 @@ impl PetalField {
             let i = from + k;
             from = i + 1;
             self.phases[i] = phase::FALLING;
-            let velocity = self.holds[i].velocity;
-            self.holds[i] = WindHold::STALE;
-            let cursor = self.cursors[i];
+            let velocity = self.petals.hold(i).velocity;
+            self.petals.set_hold(i, &WindHold::STALE);
+            let cursor = self.petals.cursor(i);
             let clip = &self.library.clips[cursor.clip as usize];
             // Mean descent speed of its motion (as at spawn): the kick's drag time is U/g.
             let descent = -clip.loop_offset.y * cursor.size * cursor.rate / clip.duration;
