@@ -56,7 +56,9 @@ pub use gpu_tables::{
     SubSteps, GPU_AREA_BOX, GPU_AREA_DISK, SPAWN_PROBE,
 };
 pub use instance::{Instance, InstanceTransform};
-pub use motion_library::{MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES};
+pub use motion_library::{
+    MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
+};
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex};
 pub use query::{Petal, Phase};
 pub use surroundings::ColliderHandle;

@@ -79,6 +79,9 @@ pub(crate) struct Clip {
     pub(crate) kind: u32,
     /// Index of its first interval in the kernel's span table (`intervals` of them).
     pub(crate) first_span: u32,
+    /// `intervals − 1` as f32 (exact: at most [`MAX_MOTION_INTERVALS`]), the last interval
+    /// a lookup may use.
+    pub(crate) last_interval: f32,
 }
 
 /// A kind of petal a field spawns: its name, reference size, tint and pool of motions.
@@ -141,6 +144,12 @@ pub struct MotionLibrary {
 /// 32-byte sample and the kernel's 64-byte interval; a petal preset's pool at 60 Hz is a
 /// few thousand samples).
 pub const MAX_LIBRARY_SAMPLES: usize = 1 << 26;
+
+/// Most sample intervals one motion has: 2²² (19.4 hours at 60 Hz). The petal's clock is an
+/// f32 of seconds: past 2²² intervals its resolution is coarser than a quarter interval,
+/// so a longer motion could not be played smoothly anyway; below 2²³ a table index is an
+/// exact f32, which the kernel's four-lane lookup relies on.
+pub const MAX_MOTION_INTERVALS: u32 = 1 << 22;
 
 impl MotionLibrary {
     /// An empty library sampling every motion at `sample_rate_hz` (e.g. 60 Hz; must be
@@ -225,7 +234,8 @@ impl MotionLibrary {
 
     /// Resamples the motion `pose(t)` for t in [0, duration] (seconds) into the table of
     /// `kind`, which must be the most recently added kind. The playable duration is
-    /// rounded down to whole sample intervals and must hold at least one. Every sample must
+    /// rounded down to whole sample intervals and must hold at least one and at most
+    /// [`MAX_MOTION_INTERVALS`]. Every sample must
     /// be finite with a unit rotation, and the motion must lose height overall (a petal
     /// playing it has to land eventually).
     pub fn add_motion(
@@ -254,6 +264,13 @@ impl MotionLibrary {
         }
         if self.samples.len() as f64 + intervals + 1.0 > MAX_LIBRARY_SAMPLES as f64 {
             return Err(RuntimeError::LibraryTooLarge);
+        }
+        if intervals > MAX_MOTION_INTERVALS as f64 {
+            return Err(RuntimeError::InvalidParameter {
+                name: "duration",
+                value: duration as f64,
+                expected: "at most MAX_MOTION_INTERVALS (2^22) sample intervals",
+            });
         }
         self.samples
             .try_reserve(intervals as usize + 1)
@@ -311,6 +328,7 @@ impl MotionLibrary {
             loop_offset,
             kind: kind as u32,
             first_span,
+            last_interval: (intervals - 1) as f32,
         });
         self.kinds[kind].clip_count += 1;
         Ok(())
@@ -407,11 +425,12 @@ impl MotionLibrary {
         (p0 + (p1 - p0) * a, Quat::from_vec4(q))
     }
 
-    /// What the per-frame kernel reads: the linear interpolations of offset and rotation
-    /// at local time `t` in [0, duration), the rotation not yet normalised (the kernel does
-    /// that lane-wide). The same lookup and the same bits as [`MotionLibrary::pose`]'s
-    /// lerps, read from one [`PoseSpan`].
-    #[inline]
+    /// One lane of what the per-frame kernel reads ([`MotionLibrary::pose_lerp4`]; this is
+    /// its reference): the linear interpolations of offset and rotation at local time `t`
+    /// in [0, duration), the rotation not yet normalised (the kernel does that lane-wide).
+    /// The same lookup and the same bits as [`MotionLibrary::pose`]'s lerps, read from one
+    /// [`PoseSpan`].
+    #[cfg(test)]
     pub(crate) fn pose_lerp(&self, clip: &Clip, t: f32) -> (Vec4, Vec4) {
         let f = t * self.sample_rate;
         // As in `pose`, through i32 (intervals < 2²⁶; f ≥ 0): a cheaper conversion on
@@ -423,6 +442,37 @@ impl MotionLibrary {
             span.offset + span.offset_delta * a,
             span.rotation + span.rotation_delta * a,
         )
+    }
+
+    /// [`MotionLibrary::pose_lerp`] for four petals at once, lane j playing `clips[j]` at
+    /// local time lane j of `t` (≥ 0): the interpolated offsets and rotations, bit for bit
+    /// what `pose_lerp` gives each lane. The index arithmetic runs lane-wide: the truncation
+    /// and the clamp to the last interval in f32 (exact: an index is below 2²³, see
+    /// [`MAX_MOTION_INTERVALS`]), the integer index read from the bits of index + 2²³ (no
+    /// saturating float-to-integer conversion per lane).
+    #[inline(always)]
+    pub(crate) fn pose_lerp4(&self, clips: &[&Clip; 4], t: Vec4) -> ([Vec4; 4], [Vec4; 4]) {
+        const TWO_23: f32 = 8_388_608.0;
+        let f = t * self.sample_rate;
+        let last = Vec4::new(
+            clips[0].last_interval,
+            clips[1].last_interval,
+            clips[2].last_interval,
+            clips[3].last_interval,
+        );
+        let i = f.trunc().min(last);
+        let a = (f - i).to_array();
+        let bits = (i + Vec4::splat(TWO_23)).to_array();
+        let lane = |j: usize| {
+            let index = (bits[j].to_bits() & ((1 << 23) - 1)) + clips[j].first_span;
+            let span = &self.spans[index as usize];
+            (
+                span.offset + span.offset_delta * a[j],
+                span.rotation + span.rotation_delta * a[j],
+            )
+        };
+        let (l0, l1, l2, l3) = (lane(0), lane(1), lane(2), lane(3));
+        ([l0.0, l1.0, l2.0, l3.0], [l0.1, l1.1, l2.1, l3.1])
     }
 
     /// Checks every kind has at least one motion.
@@ -517,6 +567,60 @@ mod tests {
 
     /// The kernel's interval records give the bits of the lerp between the two samples
     /// (what it computed before they existed), at every clip's start, end and in between.
+    #[test]
+    fn four_lane_lookup_is_the_one_lane_lookup_to_the_bit() {
+        let lib = MotionLibrary::demo(4, 9);
+        let clips: Vec<&Clip> = lib.clips.iter().collect();
+        let mut k = 0u32;
+        for step in 0..2000 {
+            // Times across each clip, at its end and past it (a lane that is not airborne
+            // may be past its clip), and very large ones.
+            let ts = [0usize, 1, 2, 3].map(|j| {
+                k = k.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                let clip = clips[(step + j) % clips.len()];
+                match k % 5 {
+                    0 => clip.duration * (k >> 8) as f32 / (1 << 24) as f32,
+                    1 => clip.duration,
+                    2 => clip.duration * (1.0 - f32::EPSILON),
+                    3 => clip.duration * 1.5,
+                    _ => 3.0e9,
+                }
+            });
+            let four = [0usize, 1, 2, 3].map(|j| clips[(step + j) % clips.len()]);
+            let (o, r) = lib.pose_lerp4(&four, Vec4::from_array(ts));
+            for j in 0..4 {
+                let (eo, er) = lib.pose_lerp(four[j], ts[j]);
+                assert_eq!(
+                    o[j].to_array().map(f32::to_bits),
+                    eo.to_array().map(f32::to_bits)
+                );
+                assert_eq!(
+                    r[j].to_array().map(f32::to_bits),
+                    er.to_array().map(f32::to_bits)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_motion_longer_than_the_clock_resolves_is_refused() {
+        let mut lib = MotionLibrary::new(60.0).unwrap();
+        let kind = lib.add_kind("k", 0.01, [1.0; 4]).unwrap();
+        let too_long = (MAX_MOTION_INTERVALS as f32 + 10.0) / 60.0;
+        let err = lib
+            .add_motion(kind, too_long, |t| {
+                (Vec3::new(0.0, -t, 0.0), Quat::IDENTITY)
+            })
+            .unwrap_err();
+        assert!(matches!(
+            err,
+            RuntimeError::InvalidParameter {
+                name: "duration",
+                ..
+            }
+        ));
+    }
+
     #[test]
     fn span_lookup_is_the_sample_lerp_to_the_bit() {
         let lib = MotionLibrary::demo(4, 9);

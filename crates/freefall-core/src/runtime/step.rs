@@ -10,10 +10,10 @@
 //! goes through three passes:
 //!
 //! 1. [`gather_due`]: which petals are due a wind refresh (airborne ones, and resting ones
-//!    when pick-up is on), their positions compacted branch-free; one wind call for all of
-//!    them, then [`refresh`] turns the samples into holds (velocity + eq 5.11 tilt, four
-//!    gusts at a time) and [`hand_out`] stores the airborne petals' new holds in their
-//!    quads;
+//!    when pick-up is on): every `wind_refresh`-th slot by the staggered clock, then those
+//!    with a stale hold (just spawned), found four at a time; their positions go to one
+//!    wind call, then [`refresh`] turns the samples into holds (velocity + eq 5.11 tilt,
+//!    four samples at a time) stored straight into the airborne petals' quads;
 //! 2. [`fall`], per quad with any airborne petal, all four lanes at once whatever their
 //!    phase (the results are kept for the airborne lanes only): the wind carry, the motion
 //!    clock (its loop, rare, per lane), the pose-table lookup with the linear interpolation
@@ -261,12 +261,10 @@ fn advance_quad(
     wind: &[WindSample; BATCH],
 ) {
     // Bit j set for an airborne lane j, and for a resting or fading one.
-    let mut airborne = 0;
-    let mut others = 0;
-    for (j, &p) in life.iter().enumerate() {
-        airborne |= ((p == phase::FALLING) as u32) << j;
-        others |= ((p == phase::RESTING || p == phase::FADING) as u32) << j;
-    }
+    let word = u32::from_le_bytes(life);
+    let airborne = zero_bytes(word ^ u32::from_ne_bytes([phase::FALLING; 4]));
+    const _: () = assert!(phase::RESTING ^ 1 == phase::FADING && phase::RESTING & 1 == 0);
+    let mut others = zero_bytes((word & 0xFEFE_FEFE) ^ u32::from_ne_bytes([phase::RESTING; 4]));
     if airborne != 0 {
         fall(step, quad, airborne, phases, instances);
     }
@@ -294,6 +292,16 @@ fn advance_quad(
             quad.set_placement(j, &placement);
         }
     }
+}
+
+/// Bit j set where byte j (little-endian) of `x` is zero: the exact per-byte test (no
+/// carries between bytes), its four top bits gathered by one multiplication.
+#[inline(always)]
+fn zero_bytes(x: u32) -> u32 {
+    let nonzero = (((x & 0x7F7F_7F7F) + 0x7F7F_7F7F) | x) & 0x8080_8080;
+    let zero = (!nonzero & 0x8080_8080) >> 7;
+    // Bits 0, 8, 16 and 24 to bits 21, 22, 23 and 24 (no two partial products meet there).
+    (zero.wrapping_mul(0x0020_4081) >> 21) & 0xF
 }
 
 /// Rotates `(x, z)` by the yaw ψ given as sin ψ/2 and cos ψ/2, lane-wide.
@@ -331,10 +339,7 @@ fn fall(
     advance_clock(step, q, &clips, airborne);
     // The pose-table lookup per lane (for a lane that is not airborne, its t may be past its
     // clip: the lookup clamps the index, and the result is dropped).
-    let (o0, r0) = library.pose_lerp(clips[0], q.t[0]);
-    let (o1, r1) = library.pose_lerp(clips[1], q.t[1]);
-    let (o2, r2) = library.pose_lerp(clips[2], q.t[2]);
-    let (o3, r3) = library.pose_lerp(clips[3], q.t[3]);
+    let ([o0, o1, o2, o3], [r0, r1, r2, r3]) = library.pose_lerp4(&clips, Vec4::from_array(q.t));
     // base + R_ψ(s · offset).
     let om = Mat4::from_cols(o0, o1, o2, o3).transpose();
     let size = Vec4::from_array(q.size);
@@ -631,4 +636,27 @@ fn refresh(
         }
     }
     nonfinite
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_bytes_finds_exactly_the_zero_bytes() {
+        // Every byte value in every position, and every mix of the phase values.
+        for v in 0..=255u8 {
+            for j in 0..4 {
+                let mut bytes = [7u8; 4];
+                bytes[j] = v;
+                let expect = ((v == 0) as u32) << j;
+                assert_eq!(zero_bytes(u32::from_le_bytes(bytes)), expect, "{v} at {j}");
+            }
+        }
+        for k in 0..5u32.pow(4) {
+            let life = [0, 1, 2, 3].map(|j| (k / 5u32.pow(j) % 5) as u8);
+            let expect: u32 = (0..4).map(|j| ((life[j] == 0) as u32) << j).sum();
+            assert_eq!(zero_bytes(u32::from_le_bytes(life)), expect, "{life:?}");
+        }
+    }
 }
