@@ -32,7 +32,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use glam::{BVec4A, Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
 use super::contact::{self, ContactRules};
 use super::fluid;
@@ -294,6 +294,21 @@ fn advance_quad(
     }
 }
 
+/// For each 4-bit lane mask m, lane j is 1.0 where bit j of m is set, else 0.0.
+const LANES: [[f32; 4]; 16] = {
+    let mut table = [[0.0; 4]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut j = 0;
+        while j < 4 {
+            table[m][j] = ((m >> j) & 1) as f32;
+            j += 1;
+        }
+        m += 1;
+    }
+    table
+};
+
 /// Bit j set where byte j (little-endian) of `x` is zero: the exact per-byte test (no
 /// carries between bytes), its four top bits gathered by one multiplication.
 #[inline(always)]
@@ -424,23 +439,26 @@ fn fall(
 /// lanes are computed too and stored back unchanged.
 #[inline(always)]
 fn advance_clock(step: &SubStep<'_>, q: &mut Quad, clips: &[&Clip; 4], airborne: u32) {
-    let keep = BVec4A::new(
-        airborne & 1 != 0,
-        airborne & 2 != 0,
-        airborne & 4 != 0,
-        airborne & 8 != 0,
-    );
     let h = Vec4::splat(step.h);
-    let old_t = Vec4::from_array(q.t);
-    let t = old_t + h * Vec4::from_array(q.rate);
-    q.t = Vec4::select(keep, t, old_t).to_array();
-    let old_timer = Vec4::from_array(q.timer);
-    q.timer = Vec4::select(keep, old_timer + h, old_timer).to_array();
+    let t = Vec4::from_array(q.t) + h * Vec4::from_array(q.rate);
+    let timer = Vec4::from_array(q.timer) + h;
     // p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀)): explicit in the wind, exact in f.
-    for k in 0..3 {
-        let old = Vec4::from_array(q.base[k]);
-        let new = old + Vec4::from_array(q.wind[k]) * h;
-        q.base[k] = Vec4::select(keep, new, old).to_array();
+    let base = [0, 1, 2].map(|k| Vec4::from_array(q.base[k]) + Vec4::from_array(q.wind[k]) * h);
+    if airborne == 0b1111 {
+        q.t = t.to_array();
+        q.timer = timer.to_array();
+        q.base = [base[0].to_array(), base[1].to_array(), base[2].to_array()];
+    } else {
+        // Lane j kept where bit j of `airborne` is set, from a table of 0/1 lanes.
+        let keep = Vec4::from_array(LANES[airborne as usize & 15]).cmpeq(Vec4::ONE);
+        let blend = |new: Vec4, old: &mut [f32; 4]| {
+            *old = Vec4::select(keep, new, Vec4::from_array(*old)).to_array();
+        };
+        blend(t, &mut q.t);
+        blend(timer, &mut q.timer);
+        for (new, old) in base.into_iter().zip(&mut q.base) {
+            blend(new, old);
+        }
     }
     let duration = Vec4::new(
         clips[0].duration,
@@ -594,12 +612,12 @@ fn refresh(
             column(|s| s.gust.y),
             column(|s| s.gust.z),
         ];
-        let finite = v[0].is_finite_mask()
-            & v[1].is_finite_mask()
-            & v[2].is_finite_mask()
-            & g[0].is_finite_mask()
-            & g[1].is_finite_mask()
-            & g[2].is_finite_mask();
+        // x · 0 is ±0 for a finite x and NaN for an infinite or NaN one, so the sum of the
+        // six products is zero exactly where all six are finite.
+        let zero = Vec4::ZERO;
+        let finite =
+            (v[0] * zero + v[1] * zero + v[2] * zero + g[0] * zero + g[1] * zero + g[2] * zero)
+                .cmpeq(zero);
         let bad = !finite.bitmask() & ((1 << group.len()) - 1);
         let (v, g) = if bad == 0 {
             (v, g)
