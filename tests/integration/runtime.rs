@@ -4,7 +4,7 @@ use freefall::core::glam::Vec3;
 use freefall::core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, RuntimeError,
 };
-use freefall::core::wind::{SineGusts, StillAir, UniformWind};
+use freefall::core::wind::{SineGusts, StillAir, UniformWind, WindSample, WindSource};
 use freefall_core::test_support::assert_close;
 
 use crate::fixtures::two_emitters as config;
@@ -310,4 +310,58 @@ fn invalid_configs_are_rejected() {
         let err = PetalField::new(cfg, lib()).unwrap_err();
         assert!(expected(&err), "unexpected error {err}");
     }
+}
+
+/// A wind that is broken east of x = 0 (NaN velocity, or an infinite gust) and a steady
+/// breeze with a gust elsewhere; or, with `broken` false, still air east of x = 0.
+struct HalfBroken {
+    broken: bool,
+}
+
+impl WindSource for HalfBroken {
+    fn sample(&self, positions: &[Vec3], _time: f64, out: &mut [WindSample]) {
+        for (p, o) in positions.iter().zip(out) {
+            *o = if p.x <= 0.0 {
+                WindSample {
+                    velocity: Vec3::new(1.5, 0.0, 0.5),
+                    gust: Vec3::new(0.5, 0.1, 0.5),
+                }
+            } else if !self.broken {
+                WindSample::default()
+            } else if p.z > 0.0 {
+                WindSample {
+                    velocity: Vec3::new(f32::NAN, 0.0, 0.0),
+                    gust: Vec3::ZERO,
+                }
+            } else {
+                WindSample {
+                    velocity: Vec3::new(1.0, 0.0, 0.0),
+                    gust: Vec3::new(0.0, f32::INFINITY, 0.0),
+                }
+            };
+        }
+    }
+}
+
+#[test]
+fn non_finite_wind_counts_as_still_air_and_is_counted() {
+    let run = |broken| {
+        let mut field = PetalField::new(config(5), MotionLibrary::demo(8, 4))
+            .unwrap()
+            .with_wind(HalfBroken { broken });
+        for _ in 0..240 {
+            field.step(1.0 / 60.0).unwrap();
+        }
+        field
+    };
+    let (broken, still) = (run(true), run(false));
+    assert!(all_finite(broken.instances()));
+    assert!(
+        broken.nonfinite_wind_samples() > 100,
+        "{}",
+        broken.nonfinite_wind_samples()
+    );
+    assert_eq!(still.nonfinite_wind_samples(), 0);
+    // Exactly what still air in those places gives, bit for bit.
+    assert_eq!(bytes(broken.instances()), bytes(still.instances()));
 }
