@@ -37,7 +37,7 @@ use super::error::{finite, positive, speed, WindError};
 use super::fast_ln;
 use super::grid::GridShape;
 use super::profile::LogProfile;
-use super::sample::{FastGrid, PeriodicGrid};
+use super::sample::{PeriodicGrid, WrappedNodes};
 use super::spectrum::{check_beta, SpectralSynthesis, KOLMOGOROV_BETA};
 use super::terrain::Terrain;
 use glam::{Vec3, Vec4};
@@ -141,6 +141,8 @@ pub struct WindField {
     e_u: [f64; 2],
     e_v: [f64; 2],
     nodes: Vec<[f32; 3]>,
+    /// The nodes again, laid out for [`Self::sample_batch_fast`].
+    fast: WrappedNodes,
     std: [f64; 3],
     divergence_free: bool,
     ln_z0: f64,
@@ -178,12 +180,16 @@ impl WindField {
         let synth = SpectralSynthesis::new(shape, spacing, beta)?;
         let [u, v, w] = synth.synthesize(spatial, config.divergence_free, config.seed)?;
         let std = [std_dev(&u), std_dev(&v), std_dev(&w)];
-        let nodes = u
+        let nodes: Vec<[f32; 3]> = u
             .iter()
             .zip(&v)
             .zip(&w)
             .map(|((&a, &b), &c)| [a, b, c])
             .collect();
+        let fast = WrappedNodes::new(PeriodicGrid {
+            nodes: &nodes,
+            n: shape.sizes(),
+        });
         let z0 = profile.roughness();
         Ok(Self {
             layout: config.layout,
@@ -196,6 +202,7 @@ impl WindField {
             e_u,
             e_v,
             nodes,
+            fast,
             std,
             divergence_free: config.divergence_free,
             ln_z0: z0.ln(),
@@ -279,6 +286,10 @@ impl WindField {
         for node in &mut self.nodes {
             *node = node.map(|c| (f64::from(c) * gain) as f32);
         }
+        self.fast = WrappedNodes::new(PeriodicGrid {
+            nodes: &self.nodes,
+            n: self.shape.sizes(),
+        });
         self.std = self.std.map(|s| s * gain);
     }
 
@@ -409,10 +420,7 @@ impl WindField {
         let inv_dx = 1.0 / self.spacing;
         let n0 = self.shape.sizes()[0] as f64;
         let inv_n0 = 1.0 / n0;
-        let grid = FastGrid::new(PeriodicGrid {
-            nodes: &self.nodes,
-            n: self.shape.sizes(),
-        });
+        let grid = self.fast.grid();
         let [e_u, e_v, _] = self.basis();
         let (eu, ev) = (e_u * inv_dx as f32, e_v * inv_dx as f32);
         let z0 = self.profile.roughness() as f32;
@@ -463,17 +471,17 @@ impl WindField {
 
 /// The loop of [`WindField::sample_batch_fast`]: `positions` four at a time (a short last
 /// group padded), calm air in `out` for a lane at or below `z0` (or NaN) or not finite, and
-/// for the others `lookup(x, y, z, ln y)` of the four lanes: the interpolated (u′, v′, w′),
-/// the scale of the gust and the mean speed along e_u, per lane, turned into world-frame
-/// samples by `e_u` and `e_v`. Every lane goes through the same operations, so a sample does
-/// not depend on where it sits in the batch.
+/// for the others `lookup(x, y, z, ln y)` of the four lanes: the interpolated (u′, v′, w′)
+/// as lane-wide columns, the scale of the gust and the mean speed along e_u, turned into
+/// world-frame samples by `e_u` and `e_v` lane-wide. Every lane goes through the same
+/// operations, so a sample does not depend on where it sits in the batch.
 #[inline(always)]
 fn four_at_a_time(
     positions: &[Vec3],
     out: &mut [WindSample],
     z0: f32,
     [e_u, e_v]: [Vec3; 2],
-    mut lookup: impl FnMut(Vec4, Vec4, Vec4, Vec4) -> ([[f32; 3]; 4], Vec4, Vec4),
+    mut lookup: impl FnMut(Vec4, Vec4, Vec4, Vec4) -> ([Vec4; 3], Vec4, Vec4),
 ) {
     let n = positions.len().min(out.len());
     for (p, o) in positions[..n].chunks(4).zip(out[..n].chunks_mut(4)) {
@@ -482,25 +490,33 @@ fn four_at_a_time(
             padded[..p.len()].copy_from_slice(p);
             padded
         });
-        let column = |c: fn(&Vec3) -> f32| Vec4::from_array(lanes.each_ref().map(c));
-        let (px, h, pz) = (column(|p| p.x), column(|p| p.y), column(|p| p.z));
+        let px = Vec4::new(lanes[0].x, lanes[1].x, lanes[2].x, lanes[3].x);
+        let h = Vec4::new(lanes[0].y, lanes[1].y, lanes[2].y, lanes[3].y);
+        let pz = Vec4::new(lanes[0].z, lanes[1].z, lanes[2].z, lanes[3].z);
         let live = h.cmpgt(Vec4::splat(z0))
             & px.is_finite_mask()
             & h.is_finite_mask()
             & pz.is_finite_mask();
         let ln_h = fast_ln::ln4(Vec4::select(live, h, Vec4::ONE));
-        let (g, scale, mean) = lookup(px, h, pz, ln_h);
-        let (scale, mean) = (scale.to_array(), mean.to_array());
-        for (k, o) in o.iter_mut().enumerate() {
-            *o = if live.test(k) {
-                let gust = (e_u * g[k][0] + e_v * g[k][1] + Vec3::Y * g[k][2]) * scale[k];
-                WindSample {
-                    velocity: gust + e_u * mean[k],
-                    gust,
-                }
-            } else {
-                WindSample::default()
-            };
+        let ([g0, g1, g2], scale, mean) = lookup(px, h, pz, ln_h);
+        // gust = (e_u g0 + e_v g1 + ŷ g2)·scale, velocity = gust + e_u·mean, per component
+        // (e_u and e_v are horizontal), zero in the lanes that are not live.
+        let calm = |v: Vec4| Vec4::select(live, v, Vec4::ZERO);
+        let gx = (g0 * e_u.x + g1 * e_v.x) * scale;
+        let gz = (g0 * e_u.z + g1 * e_v.z) * scale;
+        let gust = [calm(gx), calm(g2 * scale), calm(gz)];
+        let velocity = [calm(gx + mean * e_u.x), gust[1], calm(gz + mean * e_u.z)];
+        let sample = |k: usize| WindSample {
+            velocity: Vec3::new(velocity[0][k], velocity[1][k], velocity[2][k]),
+            gust: Vec3::new(gust[0][k], gust[1][k], gust[2][k]),
+        };
+        if let Ok(o) = <&mut [WindSample; 4]>::try_from(&mut *o) {
+            // Written out: as a loop, each lane was picked through a jump table.
+            *o = [sample(0), sample(1), sample(2), sample(3)];
+        } else {
+            for (k, o) in o.iter_mut().enumerate() {
+                *o = sample(k);
+            }
         }
     }
 }

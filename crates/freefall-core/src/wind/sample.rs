@@ -98,109 +98,161 @@ impl AxisWrap {
         AxisWrap { n, mask }
     }
 
-    /// Node index of cell `i` (any integer) and of the node after it, both in [0, n).
-    #[inline]
-    fn pair(self, i: i32) -> (usize, usize) {
-        let i0 = if self.mask >= 0 {
-            i & self.mask
+    /// Node indices of four cells (any integers), each in [0, n): one lane-wide `and` on a
+    /// power-of-two axis.
+    #[inline(always)]
+    fn wrap4(self, i: [i32; 4]) -> [u32; 4] {
+        let i = if self.mask >= 0 {
+            i.map(|i| i & self.mask)
         } else {
-            i.rem_euclid(self.n)
+            i.map(|i| i.rem_euclid(self.n))
         };
-        let i1 = if i0 + 1 == self.n { 0 } else { i0 + 1 };
-        (i0 as usize, i1 as usize)
+        i.map(|i| i as u32)
+    }
+}
+
+/// The nodes of a periodic grid laid out for the f32 fast path ([`FastGrid`]): every axis
+/// of more than one node extended by a copy of its first node, so that the far corners of
+/// any cell sit at fixed offsets from its first (only the cell itself wraps), flattened to
+/// floats, with two floats more so that every node and the next can be read as eight.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct WrappedNodes {
+    flat: Vec<f32>,
+    /// Node counts of the grid itself (not extended).
+    n: [usize; 3],
+}
+
+impl WrappedNodes {
+    /// The extended copy of `grid`.
+    pub(crate) fn new(grid: PeriodicGrid<'_>) -> Self {
+        let n = grid.n;
+        let e = n.map(|n| if n > 1 { n + 1 } else { 1 });
+        let mut flat = Vec::with_capacity(3 * e[0] * e[1] * e[2] + 2);
+        for k in 0..e[2] {
+            for j in 0..e[1] {
+                for i in 0..e[0] {
+                    flat.extend_from_slice(&grid.node(i, j, k));
+                }
+            }
+        }
+        flat.extend_from_slice(&[0.0; 2]);
+        WrappedNodes { flat, n }
+    }
+
+    /// The sampler over these nodes.
+    pub(crate) fn grid(&self) -> FastGrid<'_> {
+        let e = self.n.map(|n| if n > 1 { n + 1 } else { 1 });
+        FastGrid {
+            flat: &self.flat,
+            wrap: self.n.map(AxisWrap::new),
+            stride: [3 * e[0], 3 * e[0] * e[1]].map(|s| s as u32),
+        }
     }
 }
 
 /// The f32 fast path of [`PeriodicGrid::bilinear`] and [`PeriodicGrid::trilinear`]: same
-/// interpolation, with coordinates already in f32 grid units and the wrap precomputed.
+/// interpolation (same operations in the same order, so the same bits for the same grid
+/// coordinates), with coordinates already in f32 grid units, four points at a time, over
+/// [`WrappedNodes`].
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct FastGrid<'a> {
-    nodes: &'a [[f32; 3]],
+    flat: &'a [f32],
     wrap: [AxisWrap; 3],
-    /// Index strides of axes 1 and 2 (n0, n0·n1).
-    stride: [usize; 2],
+    /// Float strides of axes 1 and 2 in the extended layout. Offsets are u32: a grid has
+    /// at most 2²⁶ points ([`GridShape::MAX_POINTS`]), at most 1.5³ times as many extended,
+    /// so every float offset is below 3 · 3.375 · 2²⁶ < 2³⁰.
+    stride: [u32; 2],
 }
 
-impl<'a> FastGrid<'a> {
-    /// Wraps `grid` for f32 sampling.
-    pub(crate) fn new(grid: PeriodicGrid<'a>) -> Self {
-        let [n0, n1, n2] = grid.n;
-        FastGrid {
-            nodes: grid.nodes,
-            wrap: [AxisWrap::new(n0), AxisWrap::new(n1), AxisWrap::new(n2)],
-            stride: [n0, n0 * n1],
-        }
+/// a + (b − a)·t in each lane, as [`lerp3`].
+#[inline(always)]
+fn lerp4(a: Vec4, b: Vec4, t: f32) -> Vec4 {
+    a + (b - a) * t
+}
+
+/// Four (u′, v′, w′, ·) rows as three lane-wide columns.
+#[inline(always)]
+fn columns(r: [Vec4; 4]) -> [Vec4; 3] {
+    [
+        Vec4::new(r[0].x, r[1].x, r[2].x, r[3].x),
+        Vec4::new(r[0].y, r[1].y, r[2].y, r[3].y),
+        Vec4::new(r[0].z, r[1].z, r[2].z, r[3].z),
+    ]
+}
+
+impl FastGrid<'_> {
+    /// The node at float offset `o` and the one after it along axis 0, each as four floats
+    /// (u′, v′, w′, whatever follows): two loads of four and one shuffle.
+    #[inline(always)]
+    fn pair(&self, o: u32) -> (Vec4, Vec4) {
+        // Offsets come from wrapped cells, so the read is in the extended grid (and, being
+        // u32, `o + 8` cannot overflow: one bounds check).
+        let o = o as usize;
+        let r: &[f32; 8] = self.flat[o..o + 8].try_into().unwrap();
+        let a = Vec4::new(r[0], r[1], r[2], r[3]);
+        let b = Vec4::new(r[4], r[5], r[6], r[7]);
+        (a, Vec4::new(a.w, b.x, b.y, b.z))
     }
 
     /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates
-    /// (x[k], y[k]): the cells and fractions four-wide ([`cells4`]), then one cell per lane.
+    /// (x[k], y[k]): the cells and fractions four-wide ([`cells4`]), one cell per lane on
+    /// four-float nodes, then the columns (u′, v′, w′) of the four lanes.
     #[inline]
-    pub(crate) fn bilinear4(&self, x: Vec4, y: Vec4) -> [[f32; 3]; 4] {
+    pub(crate) fn bilinear4(&self, x: Vec4, y: Vec4) -> [Vec4; 3] {
         let ((i, fx), (j, fy)) = (cells4(x), cells4(y));
-        // Written out: `array::from_fn` was not inlined.
-        let cell = |k: usize| self.bilinear_cell(i[k], j[k], fx[k], fy[k]);
-        [cell(0), cell(1), cell(2), cell(3)]
+        let (i, j) = (self.wrap[0].wrap4(i), self.wrap[1].wrap4(j));
+        let row = self.stride[0];
+        let cell = |k: usize| {
+            let o = 3 * i[k] + row * j[k];
+            let ((n00, n10), (n01, n11)) = (self.pair(o), self.pair(o.wrapping_add(row)));
+            let a = lerp4(n00, n10, fx[k]);
+            let b = lerp4(n01, n11, fx[k]);
+            lerp4(a, b, fy[k])
+        };
+        columns([cell(0), cell(1), cell(2), cell(3)])
     }
 
     /// Trilinear interpolation at four finite grid coordinates, as [`FastGrid::bilinear4`].
     #[inline]
-    pub(crate) fn trilinear4(&self, x: Vec4, y: Vec4, z: Vec4) -> [[f32; 3]; 4] {
+    pub(crate) fn trilinear4(&self, x: Vec4, y: Vec4, z: Vec4) -> [Vec4; 3] {
         let ((i, fx), (j, fy), (k, fz)) = (cells4(x), cells4(y), cells4(z));
-        // Written out: as a closure it was not inlined.
-        [
-            self.trilinear_cell([i[0], j[0], k[0]], [fx[0], fy[0], fz[0]]),
-            self.trilinear_cell([i[1], j[1], k[1]], [fx[1], fy[1], fz[1]]),
-            self.trilinear_cell([i[2], j[2], k[2]], [fx[2], fy[2], fz[2]]),
-            self.trilinear_cell([i[3], j[3], k[3]], [fx[3], fy[3], fz[3]]),
-        ]
-    }
-
-    /// Bilinear interpolation in cell (i, j) of the plane k = 0 (any integers, wrapped) at
-    /// fractions (fx, fy) in [0, 1].
-    #[inline(always)]
-    fn bilinear_cell(&self, i: i32, j: i32, fx: f32, fy: f32) -> [f32; 3] {
-        let (i0, i1) = self.wrap[0].pair(i);
-        let (j0, j1) = self.wrap[1].pair(j);
-        let (r0, r1) = (j0 * self.stride[0], j1 * self.stride[0]);
-        let n = self.nodes;
-        let a = lerp3(n[r0 + i0], n[r0 + i1], fx);
-        let b = lerp3(n[r1 + i0], n[r1 + i1], fx);
-        lerp3(a, b, fy)
-    }
-
-    /// Trilinear interpolation in cell `c` (any integers, wrapped) at fractions `f` in
-    /// [0, 1].
-    #[inline(always)]
-    fn trilinear_cell(&self, c: [i32; 3], f: [f32; 3]) -> [f32; 3] {
-        let (i0, i1) = self.wrap[0].pair(c[0]);
-        let (j0, j1) = self.wrap[1].pair(c[1]);
-        let (k0, k1) = self.wrap[2].pair(c[2]);
-        let [s1, s2] = self.stride;
-        let n = self.nodes;
-        let (r00, r10) = (j0 * s1 + k0 * s2, j1 * s1 + k0 * s2);
-        let (r01, r11) = (j0 * s1 + k1 * s2, j1 * s1 + k1 * s2);
-        let [fx, fy, fz] = f;
-        let a0 = lerp3(n[r00 + i0], n[r00 + i1], fx);
-        let b0 = lerp3(n[r10 + i0], n[r10 + i1], fx);
-        let a1 = lerp3(n[r01 + i0], n[r01 + i1], fx);
-        let b1 = lerp3(n[r11 + i0], n[r11 + i1], fx);
-        lerp3(lerp3(a0, b0, fy), lerp3(a1, b1, fy), fz)
+        let (i, j, k) = (
+            self.wrap[0].wrap4(i),
+            self.wrap[1].wrap4(j),
+            self.wrap[2].wrap4(k),
+        );
+        let [row, plane] = self.stride;
+        let cell = |l: usize| {
+            let o = 3 * i[l] + row * j[l] + plane * k[l];
+            let o1 = o.wrapping_add(plane);
+            let (r00, r10) = (self.pair(o), self.pair(o.wrapping_add(row)));
+            let (r01, r11) = (self.pair(o1), self.pair(o1.wrapping_add(row)));
+            let a0 = lerp4(r00.0, r00.1, fx[l]);
+            let b0 = lerp4(r10.0, r10.1, fx[l]);
+            let a1 = lerp4(r01.0, r01.1, fx[l]);
+            let b1 = lerp4(r11.0, r11.1, fx[l]);
+            lerp4(lerp4(a0, b0, fy[l]), lerp4(a1, b1, fy[l]), fz[l])
+        };
+        columns([cell(0), cell(1), cell(2), cell(3)])
     }
 }
 
-/// Four grid coordinates' cells ⌊x⌋ and fractions x − ⌊x⌋ in [0, 1], four-wide: glam's SSE2
-/// floor (exact), the cell index from the bits of ⌊x⌋ + 1.5·2²³ (whose last place is a unit,
-/// so its mantissa holds ⌊x⌋ around the constant's own bits). Exact for |x| < 2²² cells
-/// (4 000 km at a 1 m spacing); farther out the cell is some cell of the grid and the
-/// fraction stays in [0, 1], so the interpolation is still finite.
+/// Four grid coordinates' cells ⌊x⌋ and fractions x − ⌊x⌋ in [0, 1], four-wide: x rounded to
+/// the nearest whole number by adding and taking away 1.5·2²³ (whose last place is a unit),
+/// one taken off where that went above x, and the cell index from the bits of ⌊x⌋ + 1.5·2²³
+/// (its mantissa holds ⌊x⌋ around the constant's own bits). Exact for |x| < 2²² cells
+/// (4 000 km at a 1 m spacing); farther out the cell is some integer (wrapped into the grid
+/// by the caller) and the fraction stays in [0, 1], so the interpolation is still finite.
 #[inline]
 fn cells4(x: Vec4) -> ([i32; 4], [f32; 4]) {
     const MAGIC: f32 = 12_582_912.0;
-    let below = x.floor();
-    // In [0, 1] already for finite x; max/min (SSE2: NaN gives the second operand) also make
-    // a weight of the NaN of an overflowed coordinate.
+    let magic = Vec4::splat(MAGIC);
+    let nearest = (x + magic) - magic;
+    let below = nearest - Vec4::select(nearest.cmpgt(x), Vec4::ONE, Vec4::ZERO);
+    // In [0, 1] already for |x| < 2²²; max/min (SSE2: NaN gives the second operand) also
+    // bound it farther out and make a weight of a NaN coordinate.
     let fraction = (x - below).max(Vec4::ZERO).min(Vec4::ONE);
-    let cell = (below + Vec4::splat(MAGIC))
+    let cell = (below + magic)
         .to_array()
         .map(|v| v.to_bits().wrapping_sub(MAGIC.to_bits()) as i32);
     (cell, fraction.to_array())
@@ -276,7 +328,8 @@ mod tests {
         for n in [[4, 8, 16], [3, 5, 7]] {
             let (nodes, shape) = grid(n);
             let g = PeriodicGrid::new(&nodes, shape).unwrap();
-            let fast = FastGrid::new(g);
+            let wrapped = WrappedNodes::new(g);
+            let fast = wrapped.grid();
             for s in 0..500 {
                 let x = (s as f32 * 0.737).sin() * 40.0;
                 let y = (s as f32 * 1.311).cos() * 33.0;
@@ -291,8 +344,8 @@ mod tests {
                 let mut zs = [1.5, -3.0, 8.25, 0.0];
                 zs[s % 4] = z;
                 let xyz = [xs, ys, zs].map(Vec4::from_array);
-                let t = fast.trilinear4(xyz[0], xyz[1], xyz[2])[s % 4];
-                let b = four[s % 4];
+                let t = fast.trilinear4(xyz[0], xyz[1], xyz[2]).map(|c| c[s % 4]);
+                let b = four.map(|c| c[s % 4]);
                 for c in 0..3 {
                     // Node values up to ~300: a few f32 ulps of the lerps.
                     assert_close!(t[c], exact[c], abs = 1e-3, "{n:?} {x} {y} {z}");
@@ -300,7 +353,7 @@ mod tests {
                 }
             }
             let node = fast.trilinear4(Vec4::splat(1.0), Vec4::splat(2.0), Vec4::splat(4.0));
-            assert_eq!(node[3], g.node(1, 2, 4));
+            assert_eq!(node.map(|c| c[3]), g.node(1, 2, 4));
         }
     }
 
