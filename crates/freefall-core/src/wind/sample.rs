@@ -114,7 +114,8 @@ impl AxisWrap {
 /// The nodes of a periodic grid laid out for the f32 fast path ([`FastGrid`]): every axis
 /// of more than one node extended by a copy of its first node, so that the far corners of
 /// any cell sit at fixed offsets from its first (only the cell itself wraps), flattened to
-/// floats, with two floats more so that every node and the next can be read as eight.
+/// four floats a node (u′, v′, w′, 0) so that a node and the next along axis 0 are two
+/// aligned loads of four.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct WrappedNodes {
     flat: Vec<f32>,
@@ -127,15 +128,15 @@ impl WrappedNodes {
     pub(crate) fn new(grid: PeriodicGrid<'_>) -> Self {
         let n = grid.n;
         let e = n.map(|n| if n > 1 { n + 1 } else { 1 });
-        let mut flat = Vec::with_capacity(3 * e[0] * e[1] * e[2] + 2);
+        let mut flat = Vec::with_capacity(4 * e[0] * e[1] * e[2]);
         for k in 0..e[2] {
             for j in 0..e[1] {
                 for i in 0..e[0] {
-                    flat.extend_from_slice(&grid.node(i, j, k));
+                    let [u, v, w] = grid.node(i, j, k);
+                    flat.extend_from_slice(&[u, v, w, 0.0]);
                 }
             }
         }
-        flat.extend_from_slice(&[0.0; 2]);
         WrappedNodes { flat, n }
     }
 
@@ -145,7 +146,7 @@ impl WrappedNodes {
         FastGrid {
             flat: &self.flat,
             wrap: self.n.map(AxisWrap::new),
-            stride: [3 * e[0], 3 * e[0] * e[1]].map(|s| s as u32),
+            stride: [4 * e[0], 4 * e[0] * e[1]].map(|s| s as u32),
         }
     }
 }
@@ -160,7 +161,7 @@ pub(crate) struct FastGrid<'a> {
     wrap: [AxisWrap; 3],
     /// Float strides of axes 1 and 2 in the extended layout. Offsets are u32: a grid has
     /// at most 2²⁶ points ([`GridShape::MAX_POINTS`]), at most 1.5³ times as many extended,
-    /// so every float offset is below 3 · 3.375 · 2²⁶ < 2³⁰.
+    /// so every float offset is below 4 · 3.375 · 2²⁶ < 2³⁰.
     stride: [u32; 2],
 }
 
@@ -181,17 +182,17 @@ fn columns(r: [Vec4; 4]) -> [Vec4; 3] {
 }
 
 impl FastGrid<'_> {
-    /// The node at float offset `o` and the one after it along axis 0, each as four floats
-    /// (u′, v′, w′, whatever follows): two loads of four and one shuffle.
+    /// The node at float offset `o` and the one after it along axis 0, as (u′, v′, w′, 0).
     #[inline(always)]
     fn pair(&self, o: u32) -> (Vec4, Vec4) {
         // Offsets come from wrapped cells, so the read is in the extended grid (and, being
         // u32, `o + 8` cannot overflow: one bounds check).
         let o = o as usize;
         let r: &[f32; 8] = self.flat[o..o + 8].try_into().unwrap();
-        let a = Vec4::new(r[0], r[1], r[2], r[3]);
-        let b = Vec4::new(r[4], r[5], r[6], r[7]);
-        (a, Vec4::new(a.w, b.x, b.y, b.z))
+        (
+            Vec4::new(r[0], r[1], r[2], r[3]),
+            Vec4::new(r[4], r[5], r[6], r[7]),
+        )
     }
 
     /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates
@@ -203,7 +204,7 @@ impl FastGrid<'_> {
         let (i, j) = (self.wrap[0].wrap4(i), self.wrap[1].wrap4(j));
         let row = self.stride[0];
         let cell = |k: usize| {
-            let o = 3 * i[k] + row * j[k];
+            let o = 4 * i[k] + row * j[k];
             let ((n00, n10), (n01, n11)) = (self.pair(o), self.pair(o.wrapping_add(row)));
             let a = lerp4(n00, n10, fx[k]);
             let b = lerp4(n01, n11, fx[k]);
@@ -223,7 +224,7 @@ impl FastGrid<'_> {
         );
         let [row, plane] = self.stride;
         let cell = |l: usize| {
-            let o = 3 * i[l] + row * j[l] + plane * k[l];
+            let o = 4 * i[l] + row * j[l] + plane * k[l];
             let o1 = o.wrapping_add(plane);
             let (r00, r10) = (self.pair(o), self.pair(o.wrapping_add(row)));
             let (r01, r11) = (self.pair(o1), self.pair(o1.wrapping_add(row)));
