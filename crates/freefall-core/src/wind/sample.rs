@@ -1,7 +1,7 @@
 //! Bilinear and trilinear interpolation on a periodic grid of velocity triples, with
 //! wrap-around on every axis (thesis §5.3 interpolates between the four nodes around a point).
 
-use glam::Vec4;
+use glam::{Vec3, Vec4};
 
 use super::grid::GridShape;
 
@@ -113,12 +113,12 @@ impl AxisWrap {
 
 /// The nodes of a periodic grid laid out for the f32 fast path ([`FastGrid`]): every axis
 /// of more than one node extended by a copy of its first node, so that the far corners of
-/// any cell sit at fixed offsets from its first (only the cell itself wraps), flattened to
-/// four floats a node (u′, v′, w′, 0) so that a node and the next along axis 0 are two
-/// aligned loads of four.
+/// any cell sit at fixed offsets from its first (only the cell itself wraps), each node a
+/// [`Vec4`] (u′, v′, w′, 0), so that a node and the next along axis 0 are two aligned
+/// loads.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct WrappedNodes {
-    flat: Vec<f32>,
+    nodes: Vec<Vec4>,
     /// Node counts of the grid itself (not extended).
     n: [usize; 3],
 }
@@ -128,25 +128,24 @@ impl WrappedNodes {
     pub(crate) fn new(grid: PeriodicGrid<'_>) -> Self {
         let n = grid.n;
         let e = n.map(|n| if n > 1 { n + 1 } else { 1 });
-        let mut flat = Vec::with_capacity(4 * e[0] * e[1] * e[2]);
+        let mut nodes = Vec::with_capacity(e[0] * e[1] * e[2]);
         for k in 0..e[2] {
             for j in 0..e[1] {
                 for i in 0..e[0] {
-                    let [u, v, w] = grid.node(i, j, k);
-                    flat.extend_from_slice(&[u, v, w, 0.0]);
+                    nodes.push(Vec3::from(grid.node(i, j, k)).extend(0.0));
                 }
             }
         }
-        WrappedNodes { flat, n }
+        WrappedNodes { nodes, n }
     }
 
     /// The sampler over these nodes.
     pub(crate) fn grid(&self) -> FastGrid<'_> {
         let e = self.n.map(|n| if n > 1 { n + 1 } else { 1 });
         FastGrid {
-            flat: &self.flat,
+            nodes: &self.nodes,
             wrap: self.n.map(AxisWrap::new),
-            stride: [4 * e[0], 4 * e[0] * e[1]].map(|s| s as u32),
+            stride: [e[0], e[0] * e[1]].map(|s| s as u32),
         }
     }
 }
@@ -157,11 +156,11 @@ impl WrappedNodes {
 /// [`WrappedNodes`].
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct FastGrid<'a> {
-    flat: &'a [f32],
+    nodes: &'a [Vec4],
     wrap: [AxisWrap; 3],
-    /// Float strides of axes 1 and 2 in the extended layout. Offsets are u32: a grid has
+    /// Index strides of axes 1 and 2 in the extended layout. Indices are u32: a grid has
     /// at most 2²⁶ points ([`GridShape::MAX_POINTS`]), at most 1.5³ times as many extended,
-    /// so every float offset is below 4 · 3.375 · 2²⁶ < 2³⁰.
+    /// so every index is below 3.375 · 2²⁶ < 2²⁸.
     stride: [u32; 2],
 }
 
@@ -182,17 +181,14 @@ fn columns(r: [Vec4; 4]) -> [Vec4; 3] {
 }
 
 impl FastGrid<'_> {
-    /// The node at float offset `o` and the one after it along axis 0, as (u′, v′, w′, 0).
+    /// Node `o` and the one after it along axis 0, as (u′, v′, w′, 0).
     #[inline(always)]
     fn pair(&self, o: u32) -> (Vec4, Vec4) {
-        // Offsets come from wrapped cells, so the read is in the extended grid (and, being
-        // u32, `o + 8` cannot overflow: one bounds check).
+        // Indices come from wrapped cells, so the read is in the extended grid (and, being
+        // u32, `o + 2` cannot overflow: one bounds check).
         let o = o as usize;
-        let r: &[f32; 8] = self.flat[o..o + 8].try_into().unwrap();
-        (
-            Vec4::new(r[0], r[1], r[2], r[3]),
-            Vec4::new(r[4], r[5], r[6], r[7]),
-        )
+        let r: &[Vec4; 2] = self.nodes[o..o + 2].try_into().unwrap();
+        (r[0], r[1])
     }
 
     /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates
@@ -204,7 +200,7 @@ impl FastGrid<'_> {
         let (i, j) = (self.wrap[0].wrap4(i), self.wrap[1].wrap4(j));
         let row = self.stride[0];
         let cell = |k: usize| {
-            let o = 4 * i[k] + row * j[k];
+            let o = i[k] + row * j[k];
             let ((n00, n10), (n01, n11)) = (self.pair(o), self.pair(o.wrapping_add(row)));
             let a = lerp4(n00, n10, fx[k]);
             let b = lerp4(n01, n11, fx[k]);
@@ -224,7 +220,7 @@ impl FastGrid<'_> {
         );
         let [row, plane] = self.stride;
         let cell = |l: usize| {
-            let o = 4 * i[l] + row * j[l] + plane * k[l];
+            let o = i[l] + row * j[l] + plane * k[l];
             let o1 = o.wrapping_add(plane);
             let (r00, r10) = (self.pair(o), self.pair(o.wrapping_add(row)));
             let (r01, r11) = (self.pair(o1), self.pair(o1.wrapping_add(row)));
