@@ -98,16 +98,19 @@ impl AxisWrap {
         AxisWrap { n, mask }
     }
 
-    /// Node indices of four cells (any integers), each in [0, n): one lane-wide `and` on a
-    /// power-of-two axis.
+    /// The bit mask of a power-of-two axis.
+    fn mask(self) -> Option<u32> {
+        (self.mask >= 0).then_some(self.mask as u32)
+    }
+
+    /// Node index of cell `i` (any integer), in [0, n).
     #[inline(always)]
-    fn wrap4(self, i: [i32; 4]) -> [u32; 4] {
-        let i = if self.mask >= 0 {
-            i.map(|i| i & self.mask)
+    fn wrap(self, i: i32) -> u32 {
+        if self.mask >= 0 {
+            (i & self.mask) as u32
         } else {
-            i.map(|i| i.rem_euclid(self.n))
-        };
-        i.map(|i| i as u32)
+            i.rem_euclid(self.n) as u32
+        }
     }
 }
 
@@ -142,9 +145,15 @@ impl WrappedNodes {
     /// The sampler over these nodes.
     pub(crate) fn grid(&self) -> FastGrid<'_> {
         let e = self.n.map(|n| if n > 1 { n + 1 } else { 1 });
+        let wrap = self.n.map(AxisWrap::new);
         FastGrid {
             nodes: &self.nodes,
-            wrap: self.n.map(AxisWrap::new),
+            wrap,
+            masks: wrap[0]
+                .mask()
+                .zip(wrap[1].mask())
+                .zip(wrap[2].mask())
+                .map(|((i, j), k)| [i, j, k]),
             stride: [e[0], e[0] * e[1]].map(|s| s as u32),
         }
     }
@@ -158,6 +167,8 @@ impl WrappedNodes {
 pub(crate) struct FastGrid<'a> {
     nodes: &'a [Vec4],
     wrap: [AxisWrap; 3],
+    /// The bit masks of the axes when all are powers of two.
+    masks: Option<[u32; 3]>,
     /// Index strides of axes 1 and 2 in the extended layout. Indices are u32: a grid has
     /// at most 2²⁶ points ([`GridShape::MAX_POINTS`]), at most 1.5³ times as many extended,
     /// so every index is below 3.375 · 2²⁶ < 2²⁸.
@@ -191,16 +202,33 @@ impl FastGrid<'_> {
         (r[0], r[1])
     }
 
+    /// Extended-grid index of the first node of each of four cells (any integers, each
+    /// axis wrapped): on power-of-two axes one `and` per axis, four lanes at once.
+    #[inline(always)]
+    fn index4(&self, [i, j, k]: [[i32; 4]; 3]) -> [u32; 4] {
+        let [row, plane] = self.stride;
+        if let Some([mi, mj, mk]) = self.masks {
+            let at = |l: usize| {
+                (i[l] as u32 & mi) + row * (j[l] as u32 & mj) + plane * (k[l] as u32 & mk)
+            };
+            [at(0), at(1), at(2), at(3)]
+        } else {
+            let [wi, wj, wk] = self.wrap;
+            let at = |l: usize| wi.wrap(i[l]) + row * wj.wrap(j[l]) + plane * wk.wrap(k[l]);
+            [at(0), at(1), at(2), at(3)]
+        }
+    }
+
     /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates
     /// (x[k], y[k]): the cells and fractions four-wide ([`cells4`]), one cell per lane on
     /// four-float nodes, then the columns (u′, v′, w′) of the four lanes.
     #[inline]
     pub(crate) fn bilinear4(&self, x: Vec4, y: Vec4) -> [Vec4; 3] {
         let ((i, fx), (j, fy)) = (cells4(x), cells4(y));
-        let (i, j) = (self.wrap[0].wrap4(i), self.wrap[1].wrap4(j));
+        let first = self.index4([i, j, [0; 4]]);
         let row = self.stride[0];
         let cell = |k: usize| {
-            let o = i[k] + row * j[k];
+            let o = first[k];
             let ((n00, n10), (n01, n11)) = (self.pair(o), self.pair(o.wrapping_add(row)));
             let a = lerp4(n00, n10, fx[k]);
             let b = lerp4(n01, n11, fx[k]);
@@ -213,14 +241,10 @@ impl FastGrid<'_> {
     #[inline]
     pub(crate) fn trilinear4(&self, x: Vec4, y: Vec4, z: Vec4) -> [Vec4; 3] {
         let ((i, fx), (j, fy), (k, fz)) = (cells4(x), cells4(y), cells4(z));
-        let (i, j, k) = (
-            self.wrap[0].wrap4(i),
-            self.wrap[1].wrap4(j),
-            self.wrap[2].wrap4(k),
-        );
+        let first = self.index4([i, j, k]);
         let [row, plane] = self.stride;
         let cell = |l: usize| {
-            let o = i[l] + row * j[l] + plane * k[l];
+            let o = first[l];
             let o1 = o.wrapping_add(plane);
             let (r00, r10) = (self.pair(o), self.pair(o.wrapping_add(row)));
             let (r01, r11) = (self.pair(o1), self.pair(o1.wrapping_add(row)));
