@@ -493,9 +493,10 @@ fn four_at_a_time(
         let px = Vec4::new(lanes[0].x, lanes[1].x, lanes[2].x, lanes[3].x);
         let h = Vec4::new(lanes[0].y, lanes[1].y, lanes[2].y, lanes[3].y);
         let pz = Vec4::new(lanes[0].z, lanes[1].z, lanes[2].z, lanes[3].z);
+        // Above z0 is false for a NaN or −∞ height, so only +∞ is left to rule out there.
         let live = h.cmpgt(Vec4::splat(z0))
+            & h.cmplt(Vec4::INFINITY)
             & px.is_finite_mask()
-            & h.is_finite_mask()
             & pz.is_finite_mask();
         let ln_h = fast_ln::ln4(Vec4::select(live, h, Vec4::ONE));
         let ([g0, g1, g2], scale, mean) = lookup(px, h, pz, ln_h);
