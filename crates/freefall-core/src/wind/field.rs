@@ -141,7 +141,8 @@ pub struct WindField {
     e_u: [f64; 2],
     e_v: [f64; 2],
     nodes: Vec<[f32; 3]>,
-    /// The nodes again, laid out for [`Self::sample_batch_fast`].
+    /// The nodes again, laid out for [`Self::sample_batch_fast`] (16 bytes a node and one
+    /// more node along every axis: 1.1 MB beside the 0.8 MB of `nodes` for a 256² plane).
     fast: WrappedNodes,
     std: [f64; 3],
     divergence_free: bool,
@@ -409,6 +410,12 @@ impl WindField {
     /// - the log law uses an f32 logarithm (the plane: [`fast_ln`], four samples at a time,
     ///   which `sample` uses too);
     /// - cell indices wrap with a bit mask on power-of-two axes.
+    ///
+    /// The interpolation itself is the f64 path's arithmetic (same operations, same order, so
+    /// the same bits for the same grid coordinates), over a copy of the nodes laid out for it
+    /// ([`WrappedNodes`]: every axis one node longer, so that only a cell's first corner
+    /// wraps, and 16 bytes a node, so that a node and the next are two aligned loads), four
+    /// samples at a time, and the samples are built lane-wide.
     ///
     /// `fast_path_matches_the_f64_sampler` bounds the difference (1·10⁻³ m/s for positions
     /// within 1 km and times within a day).

@@ -220,7 +220,7 @@ impl FastGrid<'_> {
     }
 
     /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates
-    /// (x[k], y[k]): the cells and fractions four-wide ([`cells4`]), one cell per lane on
+    /// (the lanes of x and y): the cells and fractions four-wide ([`cells4`]), one cell per lane on
     /// four-float nodes, then the columns (u′, v′, w′) of the four lanes.
     #[inline]
     pub(crate) fn bilinear4(&self, x: Vec4, y: Vec4) -> [Vec4; 3] {
