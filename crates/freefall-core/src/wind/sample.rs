@@ -119,7 +119,7 @@ impl AxisWrap {
 /// any cell sit at fixed offsets from its first (only the cell itself wraps), each node a
 /// [`Vec4`] (u′, v′, w′, 0), so that a node and the next along axis 0 are two aligned
 /// loads.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub(crate) struct WrappedNodes {
     nodes: Vec<Vec4>,
     /// Node counts of the grid itself (not extended).
@@ -203,7 +203,8 @@ impl FastGrid<'_> {
     }
 
     /// Extended-grid index of the first node of each of four cells (any integers, each
-    /// axis wrapped): on power-of-two axes one `and` per axis, four lanes at once.
+    /// axis wrapped): one `and` per axis when all are powers of two (one branch for the
+    /// four lanes), a remainder per axis otherwise.
     #[inline(always)]
     fn index4(&self, [i, j, k]: [[i32; 4]; 3]) -> [u32; 4] {
         let [row, plane] = self.stride;
@@ -219,9 +220,9 @@ impl FastGrid<'_> {
         }
     }
 
-    /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates
-    /// (the lanes of x and y): the cells and fractions four-wide ([`cells4`]), one cell per lane on
-    /// four-float nodes, then the columns (u′, v′, w′) of the four lanes.
+    /// Bilinear interpolation in the plane k = 0 at four finite grid coordinates (the lanes
+    /// of x and y): the cells and fractions four-wide ([`cells4`]), one cell per lane on
+    /// [`Vec4`] nodes, then the columns (u′, v′, w′) of the four lanes.
     #[inline]
     pub(crate) fn bilinear4(&self, x: Vec4, y: Vec4) -> [Vec4; 3] {
         let ((i, fx), (j, fy)) = (cells4(x), cells4(y));
