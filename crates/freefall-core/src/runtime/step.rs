@@ -17,7 +17,8 @@
 //! 2. [`fall`], per quad with any airborne petal, all four lanes at once whatever their
 //!    phase (the results are kept for the airborne lanes only): the wind carry, the motion
 //!    clock (its loop, rare, per lane), the pose-table lookup with the linear interpolation
-//!    of offset and rotation (one 64-byte interval record per lane: start + delta · a), the
+//!    of offset and rotation (`MotionLibrary::pose_lerp4`: the index arithmetic four lanes
+//!    wide, one 64-byte interval record per lane: start + delta · a), the
 //!    nlerp normalisation, the yaw rotation of the offset, the two quaternion products
 //!    tilt · yaw · q written out for the zero components of a yaw and of a tilt; then per
 //!    airborne lane `contact::land` (the one place that decides a landing, on the ground or
