@@ -9,6 +9,8 @@
 //! spawning, the contact rules and the other cold code read and write, one petal at a time,
 //! through [`Petals`].
 
+use std::ops::{Add, Mul, Neg, Sub};
+
 use glam::{Quat, Vec3};
 
 use super::instance::Instance;
@@ -66,11 +68,23 @@ impl Placement {
     /// Rotates a vector by the yaw (cheaper than a general quaternion rotation).
     #[inline]
     pub(crate) fn yaw_rotate(&self, v: Vec3) -> Vec3 {
-        let (s, c) = (self.yaw_sin_half, self.yaw_cos_half);
-        let cos = c * c - s * s;
-        let sin = 2.0 * s * c;
-        Vec3::new(cos * v.x + sin * v.z, v.y, -sin * v.x + cos * v.z)
+        let (x, z) = yaw_rotate_xz(self.yaw_sin_half, self.yaw_cos_half, v.x, v.z);
+        Vec3::new(x, v.y, z)
     }
+}
+
+/// Rotates `(x, z)` about +y by the yaw ψ given as `s` = sin ψ/2 and `c` = cos ψ/2: for one
+/// petal (`f32`) or four lanes (`Vec4`), with the same operations in the same order, so a
+/// lane gets the bits of the one-petal form.
+#[inline(always)]
+pub(crate) fn yaw_rotate_xz<T>(s: T, c: T, x: T, z: T) -> (T, T)
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T>,
+{
+    let cos = c * c - s * s;
+    // sin ψ = 2 s c; s + s is 2 s exactly.
+    let sin = (s + s) * c;
+    (cos * x + sin * z, -sin * x + cos * z)
 }
 
 /// The wind a petal holds between refreshes: 24 bytes.

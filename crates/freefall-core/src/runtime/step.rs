@@ -39,7 +39,7 @@ use super::contact::{self, ContactRules};
 use super::fluid;
 use super::instance::Instance;
 use super::motion_library::{Clip, MotionLibrary};
-use super::state::{phase, Cursor, Placement, Quad, WindHold, HIDDEN};
+use super::state::{phase, yaw_rotate_xz, Cursor, Placement, Quad, WindHold, HIDDEN};
 use super::tilt::gust_tilt4;
 use crate::wind::{WindSample, WindSource};
 
@@ -320,14 +320,6 @@ fn zero_bytes(x: u32) -> u32 {
     (zero.wrapping_mul(0x0020_4081) >> 21) & 0xF
 }
 
-/// Rotates `(x, z)` by the yaw ψ given as sin ψ/2 and cos ψ/2, lane-wide.
-#[inline(always)]
-fn yaw_rotate4(s: Vec4, c: Vec4, x: Vec4, z: Vec4) -> (Vec4, Vec4) {
-    let cos = c * c - s * s;
-    let sin = 2.0 * s * c;
-    (cos * x + sin * z, -sin * x + cos * z)
-}
-
 /// Pass 2 for one quad: the airborne lanes (bit j of `airborne` set for lane j) carried
 /// by their held wind, their clocks advanced and looped, their poses looked up and turned
 /// into the world pose, then landed or timed out and written to `instances` (lane j is
@@ -362,7 +354,7 @@ fn fall(
     let (px, py, pz) = (om.x_axis * size, om.y_axis * size, om.z_axis * size);
     let s = Vec4::from_array(q.yaw_sin_half);
     let c = Vec4::from_array(q.yaw_cos_half);
-    let (wx, wz) = yaw_rotate4(s, c, px, pz);
+    let (wx, wz) = yaw_rotate_xz(s, c, px, pz);
     let y = Vec4::from_array(q.base[1]) + py;
     let position = Mat4::from_cols(
         Vec4::from_array(q.base[0]) + wx,
@@ -423,10 +415,7 @@ fn fall(
         if high & (1 << j) != 0 {
             inst.position = [p.x, p.y, p.z];
             inst.rotation = r.to_array();
-            if timed_out & (1 << j) != 0 {
-                *life = phase::FADING;
-                q.timer[j] = 0.0;
-            }
+            time_out(step, &mut q.timer[j], life);
         } else {
             let mut placement = q.placement(j);
             land_near(step, &mut placement, life, inst, p.truncate(), r.to_array());
@@ -561,7 +550,7 @@ fn land_near(
             rest.to_array()
         }
         None => {
-            time_out(step, placement, life);
+            time_out(step, &mut placement.timer, life);
             rotation
         }
     };
@@ -571,10 +560,10 @@ fn land_near(
 
 /// The flight-time limit: a petal airborne for `max_flight_time` starts fading.
 #[inline]
-fn time_out(step: &SubStep<'_>, placement: &mut Placement, life: &mut u8) {
-    if placement.timer >= step.max_flight_time {
+fn time_out(step: &SubStep<'_>, timer: &mut f32, life: &mut u8) {
+    if *timer >= step.max_flight_time {
         *life = phase::FADING;
-        placement.timer = 0.0;
+        *timer = 0.0;
     }
 }
 
@@ -629,10 +618,10 @@ fn refresh(
                     *s = WindSample::default();
                 }
             }
-            let zero = |x: Vec4| Vec4::select(finite, x, Vec4::ZERO);
+            let still = |x: Vec4| Vec4::select(finite, x, Vec4::ZERO);
             (
-                [zero(v[0]), zero(v[1]), zero(v[2])],
-                [zero(g[0]), zero(g[1]), zero(g[2])],
+                [still(v[0]), still(v[1]), still(v[2])],
+                [still(g[0]), still(g[1]), still(g[2])],
             )
         };
         let tilt = if noise {
@@ -645,10 +634,11 @@ fn refresh(
         for (j, &slot) in due_slots[k0..].iter().take(group.len()).enumerate() {
             let i = slot as usize;
             if b.phases.get(i) == Some(&phase::FALLING) {
-                let q = &mut b.quads[i / 4];
-                let l = i % 4;
-                (q.wind[0][l], q.wind[1][l], q.wind[2][l]) = (v[0][j], v[1][j], v[2][j]);
-                (q.tilt[0][l], q.tilt[1][l], q.tilt[2][l]) = (tilt[0][j], tilt[1][j], tilt[2][j]);
+                let hold = WindHold {
+                    velocity: Vec3::new(v[0][j], v[1][j], v[2][j]),
+                    tilt: [tilt[0][j], tilt[1][j], tilt[2][j]],
+                };
+                b.quads[i / 4].set_hold(i % 4, &hold);
             } else {
                 sample_of[i & (BATCH - 1)] = (k0 + j) as u8;
             }
