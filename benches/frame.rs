@@ -41,7 +41,14 @@ use freefall::core::world::{Collider, Heightfield};
 use rayon::prelude::*;
 
 const DT: f32 = 1.0 / 60.0;
-const CHUNK: usize = 4096;
+
+/// Slots per parallel task for the comparison cases: the policy `PetalField` uses (about
+/// four tasks per thread, 1024 to 4096 slots), so every case is split the same way.
+fn chunk(n: usize) -> usize {
+    n.div_ceil(4 * rayon::current_num_threads())
+        .next_multiple_of(128)
+        .clamp(1024, 4096)
+}
 
 fn sizes() -> Vec<usize> {
     // `cargo test --all-targets` runs every bench once as a smoke test (criterion's test
@@ -182,10 +189,11 @@ impl ApwPetals {
 
     fn step(&mut self) {
         let (model, h, a) = (&self.model, self.h, self.length_unit);
+        let len = chunk(self.states.len());
         self.states
-            .par_chunks_mut(CHUNK)
-            .zip(self.yaws.par_chunks(CHUNK))
-            .zip(self.instances.par_chunks_mut(CHUNK))
+            .par_chunks_mut(len)
+            .zip(self.yaws.par_chunks(len))
+            .zip(self.instances.par_chunks_mut(len))
             .for_each(|((states, yaws), out)| {
                 for ((s, yaw), inst) in states.iter_mut().zip(yaws).zip(out.iter_mut()) {
                     let mut next = rk4_step(&PlanarSystem(model), 0.0, s, h);
@@ -306,10 +314,11 @@ impl CurlParticles {
 
     fn step(&mut self) {
         let t = self.time;
+        let len = chunk(self.positions.len());
         self.positions
-            .par_chunks_mut(CHUNK)
-            .zip(self.spins.par_chunks_mut(CHUNK))
-            .zip(self.instances.par_chunks_mut(CHUNK))
+            .par_chunks_mut(len)
+            .zip(self.spins.par_chunks_mut(len))
+            .zip(self.instances.par_chunks_mut(len))
             .for_each(|((ps, spins), out)| {
                 for ((p, (axis, angle)), inst) in ps.iter_mut().zip(spins).zip(out.iter_mut()) {
                     let v = 1.5 * curl_noise(*p * 0.25 + Vec3::new(0.0, 0.0, 0.3 * t))
@@ -388,10 +397,11 @@ fn frame(c: &mut Criterion) {
         let source = vec![Instance::default(); n];
         let mut target = vec![Instance::default(); n];
         group.bench_with_input(BenchmarkId::new("memcpy_instances", n), &n, |b, _| {
+            let len = chunk(n);
             b.iter(|| {
                 target
-                    .par_chunks_mut(CHUNK)
-                    .zip(source.par_chunks(CHUNK))
+                    .par_chunks_mut(len)
+                    .zip(source.par_chunks(len))
                     .for_each(|(t, s)| t.copy_from_slice(s));
                 black_box(target.as_ptr());
             })

@@ -52,13 +52,15 @@ fn all_finite(instances: &[Instance]) -> bool {
 }
 
 #[test]
-fn bit_identical_on_one_and_two_threads_and_across_runs() {
+fn bit_identical_on_one_two_and_three_threads_and_across_runs() {
     let run_on = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        // 3000 slots is only one rayon chunk; a 20 000-slot emitter splits into several.
+        // 3000 slots is only one rayon chunk; a 20 000-slot emitter splits into several,
+        // of a length that depends on the thread count (4096 slots on one thread, 2688 on
+        // two, 1792 on three).
         let mut cfg = config(7);
         cfg.emitters[0].budget = 20_000;
         cfg.emitters[0].spawn_rate = 20_000.0;
@@ -70,9 +72,11 @@ fn bit_identical_on_one_and_two_threads_and_across_runs() {
     };
     let one = run_on(1);
     let two = run_on(2);
+    let three = run_on(3);
     let again = run_on(2);
     assert_eq!(one.len(), 21_000 * 48);
     assert!(one == two, "1 vs 2 threads differ");
+    assert!(one == three, "1 vs 3 threads differ");
     assert!(two == again, "two runs with the same seed differ");
     // And a different seed really changes the output (the test can fail).
     let mut other = PetalField::new(config(8), MotionLibrary::demo(16, 3)).unwrap();

@@ -15,15 +15,30 @@ use super::instance::Instance;
 use super::motion_library::{MotionLibrary, PetalKindId};
 use super::rng::SpawnRng;
 use super::state::{phase, Cursor, Petals, Placement, WindHold, HIDDEN};
-use super::step::{advance_chunk, Chunk, SubStep};
+use super::step::{advance_chunk, Chunk, SubStep, BATCH};
 use super::surroundings::Surroundings;
 use crate::wind::{FluidWind, Medium, StillAir, WindSource};
 use crate::world::FlatGround;
 
-/// Petals per parallel task. Large enough that rayon's per-task cost (~1 µs) is small
-/// against the work (~4096 × 10 ns), small enough to balance 1M petals over many cores.
-const CHUNK: usize = 4096;
-const _: () = assert!(CHUNK % 4 == 0, "a chunk is whole quads");
+/// Most petals per parallel task: small enough to balance 1M petals over many cores.
+const MAX_CHUNK: usize = 4096;
+/// Fewest petals per parallel task: rayon's per-task cost (~1 µs) stays under a tenth of
+/// the work (~1024 × 14 ns).
+const MIN_CHUNK: usize = 1024;
+const _: () = assert!(
+    MIN_CHUNK % BATCH == 0 && MAX_CHUNK % BATCH == 0,
+    "a chunk is whole batches (so whole quads)"
+);
+
+/// Petals per parallel task for `slots` slots on `threads` threads: about four tasks per
+/// thread, so that work stealing evens out a thread that starts late or shares its core,
+/// within [`MIN_CHUNK`, `MAX_CHUNK`], a whole number of batches. With one fixed size of
+/// 4096, 10 000 petals made three tasks for two threads, one of them 40 % of the work.
+/// Only the speed depends on this: a petal's update does not depend on its chunk.
+fn chunk_len(slots: usize, threads: usize) -> usize {
+    let per_task = slots.div_ceil(4 * threads.max(1));
+    per_task.next_multiple_of(BATCH).clamp(MIN_CHUNK, MAX_CHUNK)
+}
 
 /// How many slots past the emitter's round-robin cursor a spawn looks for a free one.
 const SPAWN_PROBE: u32 = 64;
@@ -492,17 +507,18 @@ impl PetalField {
             noise_reference_speed: noise.reference_speed,
             nonfinite_wind: &self.nonfinite_wind,
         };
-        // CHUNK is a multiple of four: chunk k's slots are exactly its quads' lanes (the
-        // last quad of the last chunk padded with lanes past the field).
+        // The chunk length is a multiple of four: chunk k's slots are exactly its quads'
+        // lanes (the last quad of the last chunk padded with lanes past the field).
+        let len = chunk_len(self.phases.len(), rayon::current_num_threads());
         self.petals
             .quads_mut()
-            .par_chunks_mut(CHUNK / 4)
-            .zip(self.phases.par_chunks_mut(CHUNK))
-            .zip(self.instances.par_chunks_mut(CHUNK))
+            .par_chunks_mut(len / 4)
+            .zip(self.phases.par_chunks_mut(len))
+            .zip(self.instances.par_chunks_mut(len))
             .enumerate()
             .for_each(|(k, ((quads, phases), instances))| {
                 let chunk = Chunk {
-                    first: k * CHUNK,
+                    first: k * len,
                     quads,
                     phases,
                     instances,
@@ -585,6 +601,30 @@ mod tests {
     use super::super::emitter::{EmitterArea, EmitterConfig};
     use super::*;
     use glam::Vec3;
+
+    #[test]
+    fn chunks_are_whole_batches_about_four_per_thread() {
+        for slots in [1, 100, 1000, 10_000, 21_000, 100_000, 1_000_000] {
+            for threads in [0, 1, 2, 3, 8, 64] {
+                let len = chunk_len(slots, threads);
+                assert!((MIN_CHUNK..=MAX_CHUNK).contains(&len), "{slots} {threads}");
+                assert_eq!(len % BATCH, 0);
+                let (tasks, wanted) = (slots.div_ceil(len), 4 * threads.max(1));
+                // Four tasks per thread unless a bound holds (the smallest chunk gives fewer,
+                // the largest more); rounding up to whole batches (≤ 1/8 of a chunk) can
+                // only lose a few.
+                if len > MIN_CHUNK && len < MAX_CHUNK {
+                    assert!(
+                        tasks <= wanted && 9 * tasks >= 8 * wanted,
+                        "{slots} {threads}"
+                    );
+                }
+            }
+        }
+        // 10 000 petals on two threads: eight tasks (three with one fixed 4096-slot size).
+        assert_eq!(10_000usize.div_ceil(chunk_len(10_000, 2)), 8);
+        assert_eq!(chunk_len(1_000_000, 2), MAX_CHUNK);
+    }
 
     /// Release height of the test storms, m.
     const HEIGHT: f32 = 3.0;
