@@ -32,9 +32,10 @@ const _: () = assert!(
 
 /// Petals per parallel task for `slots` slots on `threads` threads: about four tasks per
 /// thread, so that work stealing evens out a thread that starts late or shares its core,
-/// within [`MIN_CHUNK`, `MAX_CHUNK`], a whole number of batches. With one fixed size of
-/// 4096, 10 000 petals made three tasks for two threads, one of them 40 % of the work.
-/// Only the speed depends on this: a petal's update does not depend on its chunk.
+/// within `MIN_CHUNK..=MAX_CHUNK`, a whole number of batches. With one fixed size of
+/// 4096, 10 000 petals made three tasks (4096, 4096 and 1808 slots) for two threads, so one
+/// thread did 59 % of the work. Only the speed depends on this: a petal's update does not
+/// depend on its chunk.
 fn chunk_len(slots: usize, threads: usize) -> usize {
     let per_task = slots.div_ceil(4 * threads.max(1));
     per_task.next_multiple_of(BATCH).clamp(MIN_CHUNK, MAX_CHUNK)
