@@ -28,6 +28,7 @@ pub struct SceneUniforms {
     sky_horizon: [f32; 4],
     ground_color: [f32; 4],
     params: [f32; 4],
+    outline: [f32; 4],
 }
 
 /// One vertex of a line overlay.
@@ -92,9 +93,12 @@ pub struct SceneRenderer {
     /// shader lifts every petal by this much (times its size) and a few millimetres.
     mesh_dip: f32,
     mesh_key: (ShapeKind, u32),
-    /// Draw every other grid line of the petal mesh (a CPU adapter: lavapipe is bound by
-    /// triangle setup, and a 3 mm petal needs no 32 triangles there).
-    coarse_mesh: bool,
+    /// Draw the five-vertex petal of [`sparse_mesh`] (a CPU adapter: lavapipe is bound by
+    /// vertex work and triangle setup, and a 3 mm petal needs no 32 triangles there).
+    sparse_mesh: bool,
+    /// The petal shader discards the mesh outside its inscribed ellipse (the sparse mesh of
+    /// a disk or an ellipse).
+    round_outline: bool,
     instance_buffer: wgpu::Buffer,
     instance_capacity: usize,
     line_buffer: wgpu::Buffer,
@@ -137,27 +141,35 @@ fn outline(shape: ShapeKind) -> MeshOutline {
     }
 }
 
-/// The triangles of `mesh` over every other vertex row and column of its square grid: a
-/// quarter of the triangles, the same outline, cup and normals at the vertices kept. Only the
-/// vertices those triangles use are kept (9 of 25 for the 4 × 4 grid): a software adapter
-/// shades every vertex in the index range once per instance.
-fn coarse_mesh(mesh: &PetalMesh) -> (Vec<PetalVertex>, Vec<u16>) {
-    let side = (mesh.vertices.len() as f64).sqrt() as usize; // n + 1 vertices per row
-    let kept: Vec<usize> = (0..side)
-        .step_by(2)
-        .flat_map(|j| (0..side).step_by(2).map(move |i| j * side + i))
-        .collect();
-    let vertices = kept.iter().map(|&v| mesh.vertices[v]).collect();
-    let coarse_side = side.div_ceil(2) as u16;
-    let mut indices = Vec::new();
-    for j in 0..coarse_side.saturating_sub(1) {
-        for i in 0..coarse_side.saturating_sub(1) {
-            let v = j * coarse_side + i;
-            let (right, down) = (v + 1, v + coarse_side);
-            indices.extend_from_slice(&[v, down, right, right, down, down + 1]);
-        }
-    }
-    (vertices, indices)
+/// The petal as five vertices and four triangles, for a software adapter: the four corners
+/// of the outline's bounding rectangle and the centre, from the rectangle mesh of the same
+/// width over length (so the same cup at those points, normals and uv). Returns whether the
+/// petal shader must cut it to its inscribed ellipse (a disk or an ellipse): the outline is
+/// then exact, where a coarse grid only approximates it. lavapipe shades every vertex of an
+/// instance and sets up every triangle on one thread, so this is about half the work of
+/// every other grid line (5 vertices and 4 triangles against 9 and 8; 10 000 petals at
+/// 1280×720, panel hidden: 45 → 33 ms a frame).
+fn sparse_mesh(shape: MeshOutline, aspect: f32) -> (Vec<PetalVertex>, Vec<u16>, bool) {
+    let aspect = if shape == MeshOutline::Disk {
+        1.0
+    } else {
+        aspect
+    };
+    let grid = PetalMesh::build(MeshOutline::Rectangle, aspect);
+    let side = (grid.vertices.len() as f64).sqrt() as usize; // n + 1 vertices per row
+    let last = side - 1;
+    // Centre, then the corners around it: (−1, −1), (1, −1), (1, 1), (−1, 1) in uv.
+    let picked = [
+        (last / 2) * side + last / 2,
+        0,
+        last,
+        last * side + last,
+        last * side,
+    ];
+    let vertices = picked.iter().map(|&v| grid.vertices[v]).collect();
+    // A fan about the centre, wound as the grid's triangles are.
+    let indices = vec![0, 2, 1, 0, 3, 2, 0, 4, 3, 0, 1, 4];
+    (vertices, indices, shape != MeshOutline::Rectangle)
 }
 
 impl SceneRenderer {
@@ -329,7 +341,8 @@ impl SceneRenderer {
             mesh_index_count: 0,
             mesh_dip: 0.0,
             mesh_key: (ShapeKind::Ellipse, u32::MAX),
-            coarse_mesh: gpu.is_cpu_adapter(),
+            sparse_mesh: gpu.is_cpu_adapter(),
+            round_outline: false,
             instance_buffer: create_buffer(device, "instances", 16, wgpu::BufferUsages::VERTEX),
             instance_capacity: 0,
             line_buffer: create_buffer(device, "lines", 16, wgpu::BufferUsages::VERTEX),
@@ -385,12 +398,13 @@ impl SceneRenderer {
         if self.mesh_key == key {
             return;
         }
-        let mesh = PetalMesh::build(outline(shape), aspect);
-        let (vertices, indices) = if self.coarse_mesh {
-            coarse_mesh(&mesh)
+        let (vertices, indices, round) = if self.sparse_mesh {
+            sparse_mesh(outline(shape), aspect)
         } else {
-            (mesh.vertices, mesh.indices)
+            let mesh = PetalMesh::build(outline(shape), aspect);
+            (mesh.vertices, mesh.indices, false)
         };
+        self.round_outline = round;
         queue.write_buffer(&self.mesh_vertices, 0, bytemuck::cast_slice(&vertices));
         queue.write_buffer(&self.mesh_indices, 0, bytemuck::cast_slice(&indices));
         self.mesh_index_count = indices.len() as u32;
@@ -427,6 +441,7 @@ impl SceneRenderer {
             sky_horizon: SKY_HORIZON,
             ground_color: GROUND_COLOR,
             params: [FOG_DENSITY, size.0 as f32, size.1 as f32, self.mesh_dip],
+            outline: [f32::from(u8::from(self.round_outline)), 0.0, 0.0, 0.0],
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
 
@@ -560,42 +575,49 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_coarse_mesh_is_a_quarter_of_the_triangles_on_the_even_vertices_only() {
-        let mesh = PetalMesh::build(MeshOutline::Ellipse, 0.6);
-        let (vertices, indices) = coarse_mesh(&mesh);
-        assert_eq!(indices.len() * 4, mesh.indices.len());
-        assert_eq!(
-            vertices.len(),
-            9,
-            "the 3 × 3 even vertices of the 5 × 5 grid"
-        );
-        let used: std::collections::BTreeSet<u16> = indices.iter().copied().collect();
-        assert_eq!(used.len(), vertices.len(), "every kept vertex is used");
-        // The kept vertices are the full mesh's on even rows and columns, in order.
-        let side = (mesh.vertices.len() as f64).sqrt() as usize;
-        let even: Vec<_> = (0..mesh.vertices.len())
-            .filter(|v| (v % side).is_multiple_of(2) && (v / side).is_multiple_of(2))
-            .map(|v| mesh.vertices[v])
-            .collect();
-        assert_eq!(vertices, even);
-        // The outline is kept: the same extent as the full mesh.
-        let extent = |vs: &[PetalVertex]| {
-            vs.iter()
-                .fold([f32::MAX, f32::MIN, f32::MAX, f32::MIN], |e, v| {
-                    [
-                        e[0].min(v.position[0]),
-                        e[1].max(v.position[0]),
-                        e[2].min(v.position[2]),
-                        e[3].max(v.position[2]),
-                    ]
+    fn the_sparse_mesh_is_the_bounding_rectangle_cut_to_the_full_outline() {
+        for (shape, aspect) in [
+            (MeshOutline::Ellipse, 0.6),
+            (MeshOutline::Disk, 0.6),
+            (MeshOutline::Rectangle, 0.4),
+        ] {
+            let (vertices, indices, round) = sparse_mesh(shape, aspect);
+            assert_eq!((vertices.len(), indices.len()), (5, 12), "{shape:?}");
+            let used: std::collections::BTreeSet<u16> = indices.iter().copied().collect();
+            assert_eq!(used.len(), 5, "every vertex is used");
+            assert_eq!(round, shape != MeshOutline::Rectangle);
+            // uv is linear in the position: (2x, 2z / aspect), so interpolated uv says
+            // where a fragment is on the sheet.
+            let aspect = if shape == MeshOutline::Disk {
+                1.0
+            } else {
+                aspect
+            };
+            let uv_at = |p: [f32; 3]| [2.0 * p[0], 2.0 * p[2] / aspect];
+            for v in &vertices {
+                let uv = uv_at(v.position);
+                assert!((uv[0] - v.uv[0]).abs() < 1e-6 && (uv[1] - v.uv[1]).abs() < 1e-6);
+            }
+            // Every triangle faces up, as the full mesh's do (two-sided lighting flips by
+            // the facing).
+            let p = |i: u16| Vec3::from_array(vertices[usize::from(i)].position);
+            for t in indices.chunks(3) {
+                assert!((p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0])).y > 0.0);
+            }
+            // The full mesh lies in the sparse one's rectangle and, for a round outline,
+            // inside the ellipse |uv| <= 1 that the shader keeps, reaching its rim.
+            let full = PetalMesh::build(shape, aspect);
+            let radius = full
+                .vertices
+                .iter()
+                .map(|v| {
+                    let [a, b] = uv_at(v.position);
+                    assert!(a.abs() <= 1.0 + 1e-5 && b.abs() <= 1.0 + 1e-5);
+                    (a * a + b * b).sqrt()
                 })
-        };
-        assert_eq!(extent(&vertices), extent(&mesh.vertices));
-        // Same winding as the full mesh: the normal of the first triangle points up.
-        let p = |vs: &[PetalVertex], i: u16| Vec3::from_array(vs[i as usize].position);
-        let tri = |vs: &[PetalVertex], ix: &[u16]| {
-            (p(vs, ix[1]) - p(vs, ix[0])).cross(p(vs, ix[2]) - p(vs, ix[0]))
-        };
-        assert!(tri(&vertices, &indices).y * tri(&mesh.vertices, &mesh.indices).y > 0.0);
+                .fold(0.0, f32::max);
+            let expected = if round { 1.0 } else { 2f32.sqrt() };
+            assert!((radius - expected).abs() < 1e-5, "{shape:?}: {radius}");
+        }
     }
 }

@@ -68,7 +68,7 @@ fn dither(frag: vec2<f32>) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    if (in.tint.a < dither(in.clip.xy)) {
+    if (in.tint.a < dither(in.clip.xy) || (scene.outline.x > 0.5 && dot(in.uv, in.uv) > 1.0)) {
         discard;
     }
     var n = normalize(in.normal);

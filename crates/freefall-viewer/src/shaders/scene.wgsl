@@ -14,6 +14,9 @@ struct Scene {
     // x: fog density (1/m); y: viewport width (px); z: viewport height (px); w: how far the
     // petal mesh dips below its centre (mesh units, the depth of its cup).
     params: vec4<f32>,
+    // x: 1 where the petal mesh is a bounding rectangle to be cut to its inscribed ellipse
+    // (|uv| <= 1; the sparse mesh of a software adapter), else 0; yzw: unused.
+    outline: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> scene: Scene;

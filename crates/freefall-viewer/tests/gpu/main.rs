@@ -8,4 +8,5 @@ mod common;
 mod gpu_update;
 mod headless_render;
 mod panel_cache;
+mod petal_outline;
 mod world;
