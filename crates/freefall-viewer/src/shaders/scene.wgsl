@@ -28,17 +28,26 @@ fn apply_fog(color: vec3<f32>, world_pos: vec3<f32>) -> vec3<f32> {
     return mix(color, scene.sky_horizon.rgb, clamp(f, 0.0, 1.0));
 }
 
-fn hash(p: vec2<f32>) -> f32 {
-    return fract(sin(dot(p, vec2<f32>(127.1, 311.7))) * 43758.5453);
+// A well-mixed hash of a lattice point in [0, 1) (PCG-style integer steps): a few integer
+// operations, where the usual fract(sin(·)) costs a sine, which a software rasterizer
+// evaluates as a polynomial on every ground pixel, eight times over.
+fn lattice_hash(c: vec2<i32>) -> f32 {
+    let q = bitcast<vec2<u32>>(c);
+    var h = (q.x * 1597334677u) ^ (q.y * 3812015801u);
+    h = h * 747796405u + 2891336453u;
+    h = ((h >> ((h >> 28u) + 4u)) ^ h) * 277803737u;
+    h = (h >> 22u) ^ h;
+    return f32(h >> 8u) * (1.0 / 16777216.0);
 }
 
 // Smooth value noise.
 fn noise(p: vec2<f32>) -> f32 {
-    let i = floor(p);
-    let f = fract(p);
+    let cell = floor(p);
+    let f = p - cell;
+    let i = vec2<i32>(cell);
     let u = f * f * (3.0 - 2.0 * f);
-    return mix(mix(hash(i), hash(i + vec2<f32>(1.0, 0.0)), u.x),
-               mix(hash(i + vec2<f32>(0.0, 1.0)), hash(i + vec2<f32>(1.0, 1.0)), u.x), u.y);
+    return mix(mix(lattice_hash(i), lattice_hash(i + vec2<i32>(1, 0)), u.x),
+               mix(lattice_hash(i + vec2<i32>(0, 1)), lattice_hash(i + vec2<i32>(1, 1)), u.x), u.y);
 }
 
 // The meadow's brightness variation at a ground point (x, z), shared by the level ground
