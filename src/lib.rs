@@ -48,6 +48,10 @@ pub use freefall_db as db;
 #[cfg(feature = "bake")]
 pub use freefall_bake as bake;
 
+/// The GPU records and the update shader, for a backend of your own (feature `gpu`).
+#[cfg(feature = "gpu")]
+pub use freefall_gpu as gpu;
+
 /// The handful of types a game touches: bodies and fluids, synthesis presets and the
 /// synthesizer, the petal field with its emitters and motion library, wind, the ground and
 /// colliders, the instance record a renderer uploads, the database, the error types, and

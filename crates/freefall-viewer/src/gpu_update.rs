@@ -1,4 +1,5 @@
-//! The freefall runtime advanced on the GPU: a WGSL compute pass (`shaders/update.wgsl`) that
+//! The freefall runtime advanced on the GPU: the `freefall-gpu` crate's WGSL compute pass
+//! ([`freefall_gpu::UPDATE_WGSL`]) run through wgpu, which
 //! spawns, moves, lands, rests, fades and recycles every petal of a [`PetalField`]'s
 //! configuration and writes the instance buffer the petal draw reads (usage
 //! `STORAGE | VERTEX`), with no CPU round trip per frame.
@@ -6,14 +7,15 @@
 //! What lives where:
 //!
 //! - uploaded once (and again when the configuration changes): the f32 pose table, clips,
-//!   kinds, emitters and kind mixes of [`PetalField::gpu_tables`], the wind's constants and
-//!   grid ([`freefall_core::wind::GpuWind`]);
+//!   kinds, emitters and kind mixes of [`freefall_gpu::GpuTables`], the wind's constants and
+//!   grid ([`freefall_gpu::GpuWind`]);
 //! - GPU only: the per-petal state (64 bytes: placement, wind hold, motion cursor), the
 //!   `(phase, spawn count)` of every slot, the instances, each emitter's round-robin cursor,
 //!   owed spawns and live count;
 //! - per frame from the CPU: a [`SubStepClock`] slices the frame time exactly as
 //!   [`PetalField::step`] does, and each sub-step's constants (length, refresh phase, the wind
-//!   pattern's shift) go into one 256-byte slot of a uniform buffer.
+//!   pattern's shift, a [`freefall_gpu::GpuStep`]) go into one 256-byte slot of a uniform
+//!   buffer.
 //!
 //! Per sub-step two dispatches: `choose_spawns` (one invocation per emitter: the owed-spawn
 //! accumulator, the probe of [`freefall_core::runtime::SPAWN_PROBE`] slots from the cursor, the soft cap) marks the
@@ -31,62 +33,29 @@
 //! ([`PetalField::nonfinite_wind_samples`]) is not kept; such samples are still air as on
 //! the CPU.
 //!
-//! What is refused ([`GpuUpdate::supports`]): a wind source without a GPU form (anything but
-//! still air, uniform wind and the spectral `WindField`, e.g. `SineGusts`, `Gusty`,
-//! `LocalWind`, `FluidWind` or a game's own `WindSource`), a world the shader does not model
-//! (a ground other than the level y = 0, colliders, pick-up, kinds that fall in water), a
-//! field that has already run (its state is not carried over), and sizes beyond the
-//! device's limits. Bursts and kills are
+//! What is refused ([`GpuUpdate::supports`], which asks [`freefall_gpu::unsupported`]): a
+//! wind source without a description the shader samples (anything but still air, uniform
+//! wind and the spectral `WindField`, e.g. `SineGusts`, `Gusty`, `LocalWind`, `FluidWind` or
+//! a game's own `WindSource`), a world the shader does not model (a ground other than the
+//! level y = 0, colliders, pick-up, kinds that fall in water), a field that has already run
+//! (its state is not carried over), and sizes beyond the device's limits. Bursts and kills are
 //! not offered: [`GpuUpdate`] owns its field, so nothing can be applied to the CPU copy
 //! behind the GPU's back.
 
 use crate::scene_renderer::create_buffer;
-use bytemuck::{Pod, Zeroable};
-use freefall_core::runtime::{GpuTables, Instance, PetalField, Phase, RuntimeError, SubStepClock};
-use freefall_core::wind::{GpuWind, Medium};
-
-/// The compute shader.
-pub const UPDATE_WGSL: &str = include_str!("shaders/update.wgsl");
-
-/// Invocations per workgroup of the per-slot pass (as in the shader).
-const WORKGROUP: u32 = 256;
-/// Largest field the per-slot pass dispatches in one dimension: 65 535 workgroups.
-pub const MAX_GPU_PETALS: usize = 65_535 * WORKGROUP as usize;
-/// Bytes per sub-step slot of the uniform buffer (the dynamic-offset alignment).
-const STEP_SLOT: u64 = 256;
-/// Storage buffers the compute shader binds.
-const STORAGE_BUFFERS: u32 = 11;
+use freefall_core::runtime::{Instance, PetalField, Phase, RuntimeError, SubStepClock};
+use freefall_gpu::{
+    GpuEmitterRun, GpuStep, GpuTables, GpuWind, Unsupported, PETAL_STATE_BYTES, STEP_SLOT,
+    STORAGE_BUFFERS, UPDATE_WGSL, WORKGROUP,
+};
 
 /// Why a field cannot run on the GPU update.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum GpuUpdateError {
-    /// The field's wind source has no GPU form.
-    #[error(
-        "the GPU update cannot sample this wind source (it runs still air, uniform wind and \
-         the spectral WindField); use the CPU update"
-    )]
-    UnsupportedWind,
-    /// The field has world features the shader does not model.
-    #[error("the GPU update cannot run {0}; use the CPU update")]
-    UnsupportedWorld(&'static str),
-    /// The field has already been stepped; the GPU update starts from an empty field.
-    #[error(
-        "the field has already run (time {time} s); the GPU update starts from an empty field \
-         (build it afresh or reset it)"
-    )]
-    NotPristine {
-        /// The field's time, seconds.
-        time: f64,
-    },
-    /// More petals than one dispatch covers.
-    #[error("{petals} petals is more than the GPU update runs (at most {max})")]
-    TooManyPetals {
-        /// The field's capacity.
-        petals: usize,
-        /// [`MAX_GPU_PETALS`].
-        max: usize,
-    },
+    /// The shader does not model the field (its wind, its world, its state or its size).
+    #[error(transparent)]
+    Unsupported(#[from] Unsupported),
     /// A buffer larger than the device allows.
     #[error("the GPU update's {what} buffer needs {bytes} bytes; the device allows {limit}")]
     BufferTooLarge {
@@ -110,31 +79,6 @@ pub enum GpuUpdateError {
     #[error(transparent)]
     Runtime(#[from] RuntimeError),
 }
-
-/// One sub-step's constants: `Step` in the shader (32 bytes used of a 256-byte slot).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-struct StepUniform {
-    h: f32,
-    substep_mod: u32,
-    shift_hi: f32,
-    shift_lo: f32,
-    volume_shift: f32,
-    pad: [f32; 3],
-}
-
-/// One emitter's run-time state: `EmitterRun` in the shader.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-struct EmitterRun {
-    cursor: u32,
-    owed_hi: f32,
-    owed_lo: f32,
-    alive: u32,
-}
-
-/// Bytes of one petal's GPU state (`Petal` in the shader).
-const PETAL_STATE_BYTES: u64 = 64;
 
 /// The instance a free slot shows (as the CPU runtime's): zero size, fully transparent.
 const HIDDEN: Instance = Instance {
@@ -222,47 +166,18 @@ fn whole(binding: u32, b: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
     }
 }
 
-/// What the shader does not model of `field`'s world: it lands petals on the level ground
-/// y = 0 only, has no colliders and no pick-up, and samples the air's wind for every kind.
-fn unsupported_world(field: &PetalField) -> Option<&'static str> {
-    if field.ground().flat_height() != Some(0.0) {
-        Some("a ground other than the level y = 0")
-    } else if !field.colliders().is_empty() {
-        Some("colliders")
-    } else if field.config().pickup_speed.is_some() {
-        Some("pick-up by the wind")
-    } else if (field.motions().kinds().iter()).any(|k| k.medium != Medium::Air) {
-        Some("petal kinds that fall in water")
-    } else {
-        None
-    }
-}
-
 impl GpuUpdate {
-    /// Whether `field` can run on the GPU update, without a device: the one place that
-    /// decides what the GPU path refuses (see the module documentation). Device limits are
-    /// checked by [`GpuUpdate::new`].
+    /// Whether `field` can run on the GPU update, without a device: what
+    /// [`freefall_gpu::unsupported`] refuses (see the module documentation). Device limits
+    /// are checked by [`GpuUpdate::new`].
     ///
     /// # Errors
-    /// [`GpuUpdateError::UnsupportedWind`], [`GpuUpdateError::UnsupportedWorld`],
-    /// [`GpuUpdateError::NotPristine`] or [`GpuUpdateError::TooManyPetals`].
+    /// [`GpuUpdateError::Unsupported`] with the reason.
     pub fn supports(field: &PetalField) -> Result<(), GpuUpdateError> {
-        if field.wind().gpu_wind().is_none() {
-            return Err(GpuUpdateError::UnsupportedWind);
+        match freefall_gpu::unsupported(field) {
+            Some(reason) => Err(reason.into()),
+            None => Ok(()),
         }
-        if let Some(what) = unsupported_world(field) {
-            return Err(GpuUpdateError::UnsupportedWorld(what));
-        }
-        if !field.is_pristine() {
-            return Err(GpuUpdateError::NotPristine { time: field.time() });
-        }
-        if field.capacity() > MAX_GPU_PETALS {
-            return Err(GpuUpdateError::TooManyPetals {
-                petals: field.capacity(),
-                max: MAX_GPU_PETALS,
-            });
-        }
-        Ok(())
     }
 
     /// Uploads `field`'s configuration and an empty state (every slot free, time 0) and
@@ -277,8 +192,8 @@ impl GpuUpdate {
         if available < STORAGE_BUFFERS {
             return Err(GpuUpdateError::TooFewStorageBuffers { available });
         }
-        let tables = field.gpu_tables();
-        let wind = tables.wind.clone().ok_or(GpuUpdateError::UnsupportedWind)?;
+        let tables = GpuTables::new(&field);
+        let wind = (tables.wind.clone()).ok_or(GpuUpdateError::Unsupported(Unsupported::Wind))?;
         let capacity = tables.field.capacity;
         let limit = storage_limit(device);
         let n = u64::from(capacity);
@@ -362,7 +277,7 @@ impl GpuUpdate {
         let runs = create_buffer(
             device,
             "emitter runs",
-            16 * u64::from(emitter_count),
+            std::mem::size_of::<GpuEmitterRun>() as u64 * u64::from(emitter_count),
             storage,
         );
         let petals = create_buffer(device, "petal state", n * PETAL_STATE_BYTES, storage);
@@ -428,7 +343,7 @@ impl GpuUpdate {
                     resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                         buffer: &steps,
                         offset: 0,
-                        size: wgpu::BufferSize::new(std::mem::size_of::<StepUniform>() as u64),
+                        size: wgpu::BufferSize::new(std::mem::size_of::<GpuStep>() as u64),
                     }),
                 },
                 whole(3, &poses),
@@ -526,7 +441,7 @@ impl GpuUpdate {
         for k in 0..steps.count {
             let shift = self.wind.shift_cells(steps.time(k));
             let hi = shift as f32;
-            let u = StepUniform {
+            let u = GpuStep {
                 h: steps.h,
                 substep_mod: ((steps.start_index + u64::from(k)) % interval) as u32,
                 shift_hi: hi,
@@ -535,7 +450,7 @@ impl GpuUpdate {
                 pad: [0.0; 3],
             };
             let at = (STEP_SLOT * u64::from(k)) as usize;
-            uniforms[at..at + std::mem::size_of::<StepUniform>()]
+            uniforms[at..at + std::mem::size_of::<GpuStep>()]
                 .copy_from_slice(bytemuck::bytes_of(&u));
         }
         queue.write_buffer(&self.steps, 0, &uniforms);
@@ -617,7 +532,7 @@ impl GpuUpdate {
         rate: f32,
     ) -> Result<(), GpuUpdateError> {
         self.field.set_spawn_rate(emitter, rate)?;
-        let tables: GpuTables = self.field.gpu_tables();
+        let tables = GpuTables::new(&self.field);
         queue.write_buffer(&self.emitters, 0, bytemuck::cast_slice(&tables.emitters));
         Ok(())
     }
@@ -725,90 +640,4 @@ fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Option<Vec<u8>> {
     let bytes = buffer.slice(..).get_mapped_range().ok()?.to_vec();
     buffer.unmap();
     Some(bytes)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_world_the_shader_does_not_model_is_refused() {
-        use freefall_core::glam::Vec3;
-        use freefall_core::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary};
-        use freefall_core::world::{Collider, FlatGround};
-        let field = |motions: MotionLibrary| {
-            let area = EmitterArea::Disk {
-                center: Vec3::new(0.0, 3.0, 0.0),
-                radius: 1.0,
-            };
-            let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 10.0, 100, 0)]);
-            PetalField::new(config, motions).unwrap()
-        };
-        let plain = field(MotionLibrary::demo(2, 1));
-        assert_eq!(GpuUpdate::supports(&plain), Ok(()));
-        let low = field(MotionLibrary::demo(2, 1))
-            .with_ground(FlatGround::new(-1.0).unwrap())
-            .unwrap();
-        let mut table = field(MotionLibrary::demo(2, 1));
-        table
-            .add_collider(Collider::cuboid(Vec3::Y, Vec3::splat(0.5)))
-            .unwrap();
-        let mut pickup = field(MotionLibrary::demo(2, 1));
-        let mut config = pickup.config().clone();
-        config.pickup_speed = Some(3.0);
-        pickup = PetalField::new(config, MotionLibrary::demo(2, 1)).unwrap();
-        let mut wet = MotionLibrary::demo(2, 1);
-        wet.set_medium(1, Medium::Water).unwrap();
-        let wet = field(wet);
-        for refused in [low, table, pickup, wet] {
-            assert!(matches!(
-                GpuUpdate::supports(&refused),
-                Err(GpuUpdateError::UnsupportedWorld(_))
-            ));
-        }
-    }
-
-    #[test]
-    fn the_update_shader_parses_and_validates_with_naga() {
-        let module = naga::front::wgsl::parse_str(UPDATE_WGSL)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(UPDATE_WGSL)));
-        let mut validator = naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::default(),
-        );
-        validator
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{e:?}"));
-        let entries: Vec<_> = module
-            .entry_points
-            .iter()
-            .map(|e| e.name.as_str())
-            .collect();
-        assert_eq!(entries, ["choose_spawns", "advance"]);
-        // The shader's structs are the core's Pod records, byte for byte.
-        let wgsl = |name: &str| {
-            let (_, ty) = module
-                .types
-                .iter()
-                .find(|(_, t)| t.name.as_deref() == Some(name))
-                .unwrap_or_else(|| panic!("struct {name}"));
-            ty.inner.size(module.to_ctx()) as usize
-        };
-        use freefall_core::runtime as rt;
-        assert_eq!(wgsl("Field"), std::mem::size_of::<rt::GpuFieldParams>());
-        assert_eq!(
-            wgsl("Wind"),
-            std::mem::size_of::<freefall_core::wind::GpuWindParams>()
-        );
-        assert_eq!(wgsl("Step"), std::mem::size_of::<StepUniform>());
-        assert_eq!(wgsl("Pose"), std::mem::size_of::<rt::GpuPose>());
-        assert_eq!(wgsl("Clip"), std::mem::size_of::<rt::GpuClip>());
-        assert_eq!(wgsl("Kind"), std::mem::size_of::<rt::GpuKind>());
-        assert_eq!(wgsl("Emitter"), std::mem::size_of::<rt::GpuEmitter>());
-        assert_eq!(wgsl("MixEntry"), std::mem::size_of::<rt::GpuMixEntry>());
-        assert_eq!(wgsl("EmitterRun"), std::mem::size_of::<EmitterRun>());
-        assert_eq!(wgsl("Petal") as u64, PETAL_STATE_BYTES);
-        assert_eq!(wgsl("Instance"), std::mem::size_of::<Instance>());
-        assert_eq!(freefall_core::runtime::SPAWN_PROBE, 64); // the shader's constant
-    }
 }

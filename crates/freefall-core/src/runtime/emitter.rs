@@ -137,6 +137,28 @@ impl EmitterConfig {
 }
 
 /// Run-time state of an emitter: its slice of the petal arrays and its spawn clock.
+/// An emitter as it stands ([`super::PetalField::emitter_settings`]): its configuration with
+/// every later change applied, in the form the spawn rule uses. A backend that spawns the
+/// petals elsewhere (a compute shader) reads this rather than the [`EmitterConfig`] it was
+/// built from, so that it draws kinds with the same cumulative shares to the bit.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct EmitterSettings {
+    /// Where its petals are released.
+    pub area: EmitterArea,
+    /// Petals per second.
+    pub spawn_rate: f32,
+    /// Relative size spread (a petal's size is `1 ± size_jitter`, uniform).
+    pub size_jitter: f32,
+    /// The slots it owns, a contiguous range of the field's instances.
+    pub slots: std::ops::Range<usize>,
+    /// Most petals alive at once, if capped below its budget.
+    pub soft_cap: Option<usize>,
+    /// The kind mix as `(cumulative share, kind)`, shares rising to exactly `f32::INFINITY`
+    /// in the last entry: a uniform draw `u` in [0, 1) picks the first entry with `u < share`.
+    pub kind_mix: Vec<(f32, PetalKindId)>,
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct EmitterState {
     pub(crate) area: EmitterArea,
@@ -226,6 +248,17 @@ impl EmitterState {
     }
 
     /// Picks a kind for a uniform draw `u` in [0, 1).
+    pub(crate) fn settings(&self) -> EmitterSettings {
+        EmitterSettings {
+            area: self.area,
+            spawn_rate: self.spawn_rate,
+            size_jitter: self.size_jitter,
+            slots: self.start as usize..(self.start + self.count) as usize,
+            soft_cap: self.soft_cap.map(|c| c as usize),
+            kind_mix: self.mix.clone(),
+        }
+    }
+
     pub(crate) fn pick_kind(&self, u: f32) -> PetalKindId {
         self.mix
             .iter()

@@ -41,8 +41,9 @@ fn chunk_len(slots: usize, threads: usize) -> usize {
     per_task.next_multiple_of(BATCH).clamp(MIN_CHUNK, MAX_CHUNK)
 }
 
-/// How many slots past the emitter's round-robin cursor a spawn looks for a free one.
-const SPAWN_PROBE: u32 = 64;
+/// How many slots past the emitter's round-robin cursor a spawn looks for a free one (part
+/// of the spawn rule a backend that spawns elsewhere must follow).
+pub const SPAWN_PROBE: u32 = 64;
 
 /// A field of falling petals: a fixed budget of slots shared out among emitters, each slot
 /// playing a pre-synthesized motion from a [`MotionLibrary`], carried by a [`WindSource`],

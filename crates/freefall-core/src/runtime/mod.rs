@@ -10,8 +10,10 @@
 //! - [`PetalField`]: `new`, `step(dt)`, `instances()`; per-petal control ([`Burst`],
 //!   [`PetalField::kill`], emitter setters), queries ([`Phase`], [`Petal`], nearest airborne
 //!   petal) and snapshots (`Clone`).
-//! - [`GpuTables`] ([`PetalField::gpu_tables`]) and [`SubStepClock`]: the tables, configuration
-//!   and frame-time slicing as plain data for a GPU backend (the viewer's compute update).
+//! - For a backend that advances the petals elsewhere (the `freefall-gpu` crate's compute
+//!   shader): read-only views of the field's tables ([`MotionLibrary::clip`],
+//!   [`PetalField::emitter_settings`], [`PetalField::spawn_seed_key`],
+//!   [`PetalField::is_pristine`]) and the frame-time slicing on its own, [`SubStepClock`].
 //! - [`PetalMesh`]: the unit-length cupped sheet each [`Instance`] draws, and
 //!   [`Instance::to_transform`] for engines that want a node transform.
 //!
@@ -23,6 +25,7 @@
 //! World frame everywhere: right-handed, y up; SI units (metres, seconds, m/s, radians).
 
 mod burst;
+mod clock;
 mod config;
 mod contact;
 mod control;
@@ -30,7 +33,6 @@ mod emitter;
 mod error;
 mod field;
 mod fluid;
-mod gpu_tables;
 mod instance;
 mod motion_library;
 mod petal_mesh;
@@ -46,18 +48,15 @@ mod synthesized;
 mod tilt;
 
 pub use burst::Burst;
+pub use clock::{SubStepClock, SubSteps};
 pub use config::{FieldConfig, OrientationNoise, TimeStepping};
 pub use control::Removal;
-pub use emitter::{EmitterArea, EmitterConfig};
+pub use emitter::{EmitterArea, EmitterConfig, EmitterSettings};
 pub use error::RuntimeError;
-pub use field::{PetalField, MAX_TOTAL_BUDGET};
-pub use gpu_tables::{
-    GpuClip, GpuEmitter, GpuFieldParams, GpuKind, GpuMixEntry, GpuPose, GpuTables, SubStepClock,
-    SubSteps, GPU_AREA_BOX, GPU_AREA_DISK, SPAWN_PROBE,
-};
+pub use field::{PetalField, MAX_TOTAL_BUDGET, SPAWN_PROBE};
 pub use instance::{Instance, InstanceTransform};
 pub use motion_library::{
-    MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
+    MotionClip, MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
 };
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex, REST_CLEARANCE};
 pub use query::{Petal, Phase};

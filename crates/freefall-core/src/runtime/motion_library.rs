@@ -115,11 +115,35 @@ impl PetalKind {
         self.clip_count as usize
     }
 
+    /// Indices of its motions among [`MotionLibrary::clip`]'s: kinds own consecutive
+    /// ranges, in the order they were added.
+    pub fn motions(&self) -> std::ops::Range<usize> {
+        self.first_clip as usize..(self.first_clip + self.clip_count) as usize
+    }
+
     /// Width over length (dimensionless): what a renderer scales its unit-length mesh by
     /// across, since [`super::Instance::scale`] carries the length only.
     pub fn aspect(&self) -> f32 {
         self.width / self.length
     }
+}
+
+/// One motion of a [`MotionLibrary`] as plain numbers ([`MotionLibrary::clip`]), for a
+/// backend that plays the pose tables itself: a spawned petal picks one of its kind's
+/// motions, plays it from the start, and at its end shifts by `loop_offset` and plays it
+/// again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct MotionClip {
+    /// The kind it belongs to.
+    pub kind: PetalKindId,
+    /// Number of intervals of its table (its samples are one more).
+    pub intervals: u32,
+    /// Playable duration, seconds (`intervals / sample_rate`).
+    pub duration: f32,
+    /// Position of its last sample relative to its first, metres: how far one play moves
+    /// the petal.
+    pub loop_offset: Vec3,
 }
 
 /// Identifies a kind within a [`MotionLibrary`] (its index).
@@ -398,6 +422,31 @@ impl MotionLibrary {
     /// Total number of motions over all kinds.
     pub fn motion_count(&self) -> usize {
         self.clips.len()
+    }
+
+    /// Motion `index` (0-based over all kinds, [`PetalKind::motions`] gives each kind's), or
+    /// `None` past [`MotionLibrary::motion_count`].
+    pub fn clip(&self, index: usize) -> Option<MotionClip> {
+        self.clips.get(index).map(|c| MotionClip {
+            kind: c.kind as PetalKindId,
+            intervals: c.intervals,
+            duration: c.duration,
+            loop_offset: c.loop_offset,
+        })
+    }
+
+    /// The stored pose samples of motion `index`, `intervals + 1` of them at
+    /// [`MotionLibrary::sample_rate`]: `(offset from the motion's start, metres; unit
+    /// rotation)`, exactly the f32 values the runtime interpolates between (consecutive
+    /// rotations sign-aligned, so a component-wise lerp takes the short way). Empty past
+    /// [`MotionLibrary::motion_count`].
+    pub fn clip_poses(&self, index: usize) -> impl ExactSizeIterator<Item = (Vec3, Quat)> + '_ {
+        let range = self.clips.get(index).map_or(0..0, |c| {
+            c.first as usize..(c.first + c.intervals + 1) as usize
+        });
+        self.samples[range]
+            .iter()
+            .map(|s| (Vec3::from_array(s.offset), Quat::from_array(s.rotation)))
     }
 
     /// Bytes held by the pose tables: the samples (32 bytes each) and the per-frame

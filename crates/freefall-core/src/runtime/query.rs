@@ -5,9 +5,11 @@ use std::ops::Range;
 
 use glam::Vec3;
 
+use super::emitter::EmitterSettings;
 use super::error::RuntimeError;
 use super::field::PetalField;
 use super::motion_library::PetalKindId;
+use super::rng::seed_key;
 use super::state::phase;
 
 /// Lifecycle phase of a slot.
@@ -97,6 +99,37 @@ impl PetalField {
     /// Number of emitters.
     pub fn emitter_count(&self) -> usize {
         self.emitters.len()
+    }
+
+    /// Emitter `emitter` as it stands now (spawn rate, area, soft cap and budget changes
+    /// applied): what a backend that spawns the petals elsewhere reproduces.
+    ///
+    /// # Errors
+    /// [`RuntimeError::UnknownEmitter`] for an index past [`PetalField::emitter_count`].
+    pub fn emitter_settings(&self, emitter: usize) -> Result<EmitterSettings, RuntimeError> {
+        self.emitters
+            .get(emitter)
+            .map(|e| e.settings())
+            .ok_or(RuntimeError::UnknownEmitter(emitter))
+    }
+
+    /// The seed's part of every spawn's random-stream key (a SplitMix64 finaliser of the
+    /// field's seed and a fixed salt). Each spawn of slot `s` for the `n`-th time draws from
+    /// the stream keyed by this word, `s` and `n`, so a backend that spawns elsewhere and
+    /// holds this word draws the same numbers.
+    pub fn spawn_seed_key(&self) -> u64 {
+        seed_key(self.config.seed)
+    }
+
+    /// Whether the field is as [`PetalField::new`] or [`PetalField::reset`] left it: time 0,
+    /// nothing pending, every slot free and never used. A backend that starts from an empty
+    /// field checks this instead of dropping state it cannot carry over.
+    pub fn is_pristine(&self) -> bool {
+        self.time == 0.0
+            && self.pending == 0.0
+            && self.substeps == 0
+            && self.kicks.is_empty()
+            && self.spawn_counts.iter().all(|&c| c == 0)
     }
 
     /// Kind of every slot, parallel to [`PetalField::instances`]: a renderer that draws

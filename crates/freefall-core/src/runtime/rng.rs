@@ -14,6 +14,13 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The seed's part of every spawn stream's key: `mix64(seed ^ salt)`, one 64-bit word a
+/// backend that draws the same streams elsewhere needs (see [`SpawnRng::new`]).
+#[inline]
+pub(crate) fn seed_key(seed: u64) -> u64 {
+    mix64(seed ^ 0x6A09_E667_F3BC_C909)
+}
+
 /// A stream of uniform draws keyed by (seed, petal, spawn count).
 #[derive(Clone, Debug)]
 pub(crate) struct SpawnRng {
@@ -23,8 +30,8 @@ pub(crate) struct SpawnRng {
 impl SpawnRng {
     /// The stream for the `spawn`-th spawn of petal `petal` in a field seeded with `seed`.
     pub(crate) fn new(seed: u64, petal: u32, spawn: u32) -> Self {
-        let key = mix64(seed ^ 0x6A09_E667_F3BC_C909)
-            ^ mix64(((petal as u64) << 32 | spawn as u64) ^ 0xBB67_AE85_84CA_A73B);
+        let key =
+            seed_key(seed) ^ mix64(((petal as u64) << 32 | spawn as u64) ^ 0xBB67_AE85_84CA_A73B);
         SpawnRng { state: mix64(key) }
     }
 

@@ -38,8 +38,8 @@ impl WindSource for WindField {
         }
     }
 
-    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
-        Some(self.to_gpu())
+    fn describe(&self) -> Option<super::WindDescription<'_>> {
+        Some(super::WindDescription::Spectral(self))
     }
 }
 

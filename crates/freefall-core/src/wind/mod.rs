@@ -11,8 +11,8 @@
 //!   interpolation).
 //! - [`WindSource`], [`WindSample`]: the boundary the runtime samples every frame, with
 //!   [`StillAir`], [`UniformWind`], [`SineGusts`] and [`WindField`] (its f32 fast path) as
-//!   implementations. Nothing here depends on the runtime. [`GpuWind`]: a source as plain
-//!   data for a GPU sampler ([`WindSource::gpu_wind`]).
+//!   implementations. Nothing here depends on the runtime. [`WindDescription`]: a source as
+//!   its model and parameters, for a backend that reproduces it ([`WindSource::describe`]).
 //! - Directable wind: [`GustEnvelope`] / [`Gusty`] (calm and gust spells over any source,
 //!   deterministic by seed), [`LocalWind`] with the [`LocalSource`]s [`RadialBlast`],
 //!   [`DustDevil`] and [`MovingWake`] (movable every frame), and [`FluidWind`] (one source
@@ -44,12 +44,12 @@
 //! # Ok::<(), freefall_core::wind::WindError>(())
 //! ```
 
+mod description;
 mod divergence;
 mod error;
 mod fast_ln;
 mod field;
 mod field_source;
-mod gpu_wind;
 mod grid;
 mod gust;
 mod intensity;
@@ -65,12 +65,12 @@ mod terrain;
 #[cfg(test)]
 mod psd_fit;
 
+pub use description::WindDescription;
 pub use divergence::project_divergence_free;
 pub use error::WindError;
 pub use field::{
     FieldLayout, SeriesConfig, WindField, WindFieldConfig, WindSeries, MAX_WIND_SPEED,
 };
-pub use gpu_wind::{gpu_wind_kind, GpuWind, GpuWindParams};
 pub use grid::GridShape;
 pub use gust::{GustConfig, GustEnvelope, GustState, GustStrength, Gusty};
 pub use interaction::{

@@ -9,6 +9,8 @@
 
 use glam::Vec3;
 
+use super::description::WindDescription;
+
 /// Wind at one point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WindSample {
@@ -45,9 +47,11 @@ pub trait WindSource: Send + Sync {
         self.sample(positions, time, out);
     }
 
-    /// This source as plain data for a GPU sampler, or `None` when no shader reproduces it
-    /// (the default). A GPU update must refuse a source without one rather than ignore it.
-    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
+    /// What this source is, as a model and its parameters, for a backend that reproduces
+    /// it elsewhere (a compute shader, a peer), or `None` when it cannot be described that
+    /// way (the default). A backend must refuse a source without a description rather than
+    /// ignore it.
+    fn describe(&self) -> Option<WindDescription<'_>> {
         None
     }
 }
@@ -61,8 +65,8 @@ impl WindSource for StillAir {
         out.fill(WindSample::default());
     }
 
-    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
-        Some(self.to_gpu())
+    fn describe(&self) -> Option<WindDescription<'_>> {
+        Some(WindDescription::Still)
     }
 }
 
@@ -81,8 +85,10 @@ impl WindSource for UniformWind {
         });
     }
 
-    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
-        Some(self.to_gpu())
+    fn describe(&self) -> Option<WindDescription<'_>> {
+        Some(WindDescription::Uniform {
+            velocity: self.velocity,
+        })
     }
 }
 
@@ -139,7 +145,7 @@ impl<W: WindSource + ?Sized> WindSource for std::sync::Arc<W> {
         (**self).sample_over_ground(positions, ground, time, out)
     }
 
-    fn gpu_wind(&self) -> Option<super::gpu_wind::GpuWind> {
-        (**self).gpu_wind()
+    fn describe(&self) -> Option<WindDescription<'_>> {
+        (**self).describe()
     }
 }

@@ -8,6 +8,7 @@ use freefall_core::runtime::{
 use freefall_core::wind::{
     FieldLayout, SineGusts, WindField, WindFieldConfig, WindSource, KOLMOGOROV_BETA,
 };
+use freefall_gpu::Unsupported;
 use freefall_viewer::gpu::{self, Gpu};
 use freefall_viewer::gpu_update::{GpuSnapshot, GpuUpdate, GpuUpdateError};
 use std::sync::Arc;
@@ -304,10 +305,10 @@ fn what_the_gpu_update_cannot_run_is_refused_with_an_error() {
         amplitude: 0.5,
         wavelength: 4.0,
     });
-    assert_eq!(gusty.wind().gpu_wind(), None);
+    assert!(gusty.wind().describe().is_none());
     assert_eq!(
         GpuUpdate::supports(&gusty),
-        Err(GpuUpdateError::UnsupportedWind)
+        Err(GpuUpdateError::Unsupported(Unsupported::Wind))
     );
     let gpu = device();
     let err = GpuUpdate::new(&gpu.device, gusty).unwrap_err();
@@ -317,7 +318,7 @@ fn what_the_gpu_update_cannot_run_is_refused_with_an_error() {
     stepped.step(0.1).unwrap();
     assert!(matches!(
         GpuUpdate::supports(&stepped),
-        Err(GpuUpdateError::NotPristine { .. })
+        Err(GpuUpdateError::Unsupported(Unsupported::NotPristine { .. }))
     ));
     stepped.reset();
     assert_eq!(GpuUpdate::supports(&stepped), Ok(()));

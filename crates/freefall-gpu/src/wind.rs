@@ -1,15 +1,14 @@
-//! The wind as plain data for a GPU sampler: [`GpuWind`], what [`WindSource::gpu_wind`](super::WindSource::gpu_wind)
-//! returns for the sources a compute shader can reproduce ([`StillAir`], [`UniformWind`] and
-//! the spectral [`WindField`], plane or volume). Nothing here depends on a graphics API.
+//! The wind as the shader's records: [`GpuWind`], built from a source's
+//! [`WindDescription`] ([`WindSource::describe`]) for the sources the shader reproduces
+//! (still air, uniform wind and the spectral [`WindField`], plane or volume).
 //!
-//! The constants are the ones the f32 fast path (`WindField::sample_batch_fast`) uses, so a
-//! shader that follows that path step by step samples the same field to f32 rounding.
+//! The constants are the ones the core's f32 wind fast path uses (the `WindSource`
+//! implementation of [`WindField`]), so a shader that follows that path step by step samples
+//! the same field to f32 rounding.
 
 use bytemuck::{Pod, Zeroable};
 
-use super::field::{FieldLayout, WindField};
-use super::profile::KARMAN;
-use super::source::{StillAir, UniformWind};
+use freefall_core::wind::{FieldLayout, WindDescription, WindField, WindSource, KARMAN};
 
 /// Which sampler [`GpuWindParams`] describes (its `kind` word).
 pub mod gpu_wind_kind {
@@ -17,9 +16,9 @@ pub mod gpu_wind_kind {
     pub const STILL: u32 = 0;
     /// One velocity everywhere, no gust.
     pub const UNIFORM: u32 = 1;
-    /// A [`super::WindField`] plane, scaled to other heights by the log law (eq. 5.10).
+    /// A [`WindField`](freefall_core::wind::WindField) plane, scaled to other heights by the log law (eq. 5.10).
     pub const PLANE: u32 = 2;
-    /// A [`super::WindField`] volume.
+    /// A [`WindField`](freefall_core::wind::WindField) volume.
     pub const VOLUME: u32 = 3;
 }
 
@@ -33,7 +32,7 @@ pub struct GpuWindParams {
     /// `[kind, n0, n1, n2]`: the sampler ([`gpu_wind_kind`]) and the grid's node counts
     /// along the downwind, crosswind and vertical axes (1 for a missing axis).
     pub kind_and_sizes: [u32; 4],
-    /// `[vx, vy, vz, 0]`: the velocity of a [`UniformWind`], m/s.
+    /// `[vx, vy, vz, 0]`: the velocity of a uniform wind, m/s.
     pub uniform_velocity: [f32; 4],
     /// `[e_u.x, e_u.z, e_v.x, e_v.z] / Δ`: world x and z to grid cells along the downwind
     /// and crosswind axes (f32 products, as the fast path forms them).
@@ -51,7 +50,7 @@ pub struct GpuWind {
     /// The constants (a uniform block).
     pub params: GpuWindParams,
     /// The fluctuation nodes (u′, v′, w′, 0) in the wind frame, in the layout of
-    /// [`super::GridShape`] (axis 0 fastest); empty for still air and uniform wind.
+    /// [`GridShape`](freefall_core::wind::GridShape) (axis 0 fastest); empty for still air and uniform wind.
     pub nodes: Vec<[f32; 4]>,
     /// U(h_ref) / Δ, cells per second: how fast the frozen pattern moves along axis 0
     /// (Taylor's hypothesis); 0 without a grid.
@@ -79,76 +78,83 @@ impl GpuWind {
     }
 }
 
-impl WindField {
-    /// This field as plain data for a GPU sampler (see [`GpuWind`]).
-    pub fn to_gpu(&self) -> GpuWind {
-        let [e_u, e_v, _] = self.basis();
-        let inv_dx = 1.0 / self.spacing();
-        let (eu, ev) = (e_u * inv_dx as f32, e_v * inv_dx as f32);
-        let [n0, n1, n2] = self.shape().sizes();
-        let z0 = self.profile().roughness();
-        let h_ref = self.reference_height();
-        let (kind, profile) = match self.layout() {
-            FieldLayout::Plane => (
-                gpu_wind_kind::PLANE,
-                [
-                    z0 as f32,
-                    self.reference_speed() as f32,
-                    z0.ln() as f32,
-                    (1.0 / (h_ref / z0).ln()) as f32,
-                ],
-            ),
-            FieldLayout::Volume => (
-                gpu_wind_kind::VOLUME,
-                [
-                    z0 as f32,
-                    inv_dx as f32,
-                    z0.ln() as f32,
-                    (self.profile().friction_velocity() / KARMAN) as f32,
-                ],
-            ),
-        };
-        GpuWind {
-            params: GpuWindParams {
-                kind_and_sizes: [kind, n0 as u32, n1 as u32, n2 as u32],
-                uniform_velocity: [0.0; 4],
-                to_cells: [eu.x, eu.z, ev.x, ev.z],
-                basis: [e_u.x, e_u.z, e_v.x, e_v.z],
-                profile,
-            },
-            nodes: self
-                .nodes()
-                .iter()
-                .map(|&[u, v, w]| [u, v, w, 0.0])
-                .collect(),
-            cells_per_second: self.reference_speed() * inv_dx,
+impl GpuWind {
+    /// The shader's records of a described wind, or `None` for a description the shader
+    /// does not sample (a model added to [`WindDescription`] after this crate).
+    pub fn from_description(description: &WindDescription<'_>) -> Option<GpuWind> {
+        match *description {
+            WindDescription::Still => Some(GpuWind::still()),
+            WindDescription::Uniform { velocity } => {
+                let mut wind = GpuWind::still();
+                wind.params.kind_and_sizes[0] = gpu_wind_kind::UNIFORM;
+                wind.params.uniform_velocity = [velocity.x, velocity.y, velocity.z, 0.0];
+                Some(wind)
+            }
+            WindDescription::Spectral(field) => Some(spectral(field)),
+            _ => None,
         }
     }
-}
 
-impl StillAir {
-    /// Still air as plain data for a GPU sampler.
-    pub fn to_gpu(&self) -> GpuWind {
-        GpuWind::still()
+    /// The shader's records of `source`, or `None` when it has no description the shader
+    /// samples (e.g. `SineGusts`, `Gusty`, `LocalWind` or a game's own source).
+    pub fn of(source: &dyn WindSource) -> Option<GpuWind> {
+        source
+            .describe()
+            .as_ref()
+            .and_then(GpuWind::from_description)
     }
 }
 
-impl UniformWind {
-    /// This wind as plain data for a GPU sampler.
-    pub fn to_gpu(&self) -> GpuWind {
-        let mut wind = GpuWind::still();
-        wind.params.kind_and_sizes[0] = gpu_wind_kind::UNIFORM;
-        wind.params.uniform_velocity = [self.velocity.x, self.velocity.y, self.velocity.z, 0.0];
-        wind
+/// The spectral field's constants as the f32 fast path forms them.
+fn spectral(field: &WindField) -> GpuWind {
+    let [e_u, e_v, _] = field.basis();
+    let inv_dx = 1.0 / field.spacing();
+    let (eu, ev) = (e_u * inv_dx as f32, e_v * inv_dx as f32);
+    let [n0, n1, n2] = field.shape().sizes();
+    let z0 = field.profile().roughness();
+    let h_ref = field.reference_height();
+    let (kind, profile) = match field.layout() {
+        FieldLayout::Plane => (
+            gpu_wind_kind::PLANE,
+            [
+                z0 as f32,
+                field.reference_speed() as f32,
+                z0.ln() as f32,
+                (1.0 / (h_ref / z0).ln()) as f32,
+            ],
+        ),
+        FieldLayout::Volume => (
+            gpu_wind_kind::VOLUME,
+            [
+                z0 as f32,
+                inv_dx as f32,
+                z0.ln() as f32,
+                (field.profile().friction_velocity() / KARMAN) as f32,
+            ],
+        ),
+    };
+    GpuWind {
+        params: GpuWindParams {
+            kind_and_sizes: [kind, n0 as u32, n1 as u32, n2 as u32],
+            uniform_velocity: [0.0; 4],
+            to_cells: [eu.x, eu.z, ev.x, ev.z],
+            basis: [e_u.x, e_u.z, e_v.x, e_v.z],
+            profile,
+        },
+        nodes: field
+            .nodes()
+            .iter()
+            .map(|&[u, v, w]| [u, v, w, 0.0])
+            .collect(),
+        cells_per_second: field.reference_speed() * inv_dx,
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::field::WindFieldConfig;
-    use super::super::source::{SineGusts, WindSample, WindSource};
     use super::*;
-    use glam::Vec3;
+    use freefall_core::glam::Vec3;
+    use freefall_core::wind::{SineGusts, StillAir, UniformWind, WindFieldConfig, WindSample};
 
     /// Bilinear sampling from the exported constants and nodes, written out the way a shader
     /// does it, against the CPU fast path.
@@ -160,7 +166,7 @@ mod tests {
             ..WindFieldConfig::default()
         })
         .unwrap();
-        let g = WindSource::gpu_wind(&f).unwrap();
+        let g = GpuWind::of(&f).unwrap();
         let p = g.params;
         assert_eq!(p.kind_and_sizes, [gpu_wind_kind::PLANE, 16, 16, 1]);
         let t = 1.25;
@@ -198,22 +204,22 @@ mod tests {
     }
 
     #[test]
-    fn only_reproducible_sources_have_a_gpu_form() {
+    fn only_described_sources_have_gpu_records() {
         let uniform = UniformWind {
             velocity: Vec3::new(1.0, 0.0, -2.0),
         };
-        let g = WindSource::gpu_wind(&uniform).unwrap();
+        let g = GpuWind::of(&uniform).unwrap();
         assert_eq!(g.params.kind_and_sizes[0], gpu_wind_kind::UNIFORM);
         assert_eq!(g.params.uniform_velocity, [1.0, 0.0, -2.0, 0.0]);
-        assert_eq!(WindSource::gpu_wind(&StillAir), Some(GpuWind::still()));
+        assert_eq!(GpuWind::of(&StillAir), Some(GpuWind::still()));
         let shared: std::sync::Arc<dyn WindSource> = std::sync::Arc::new(uniform);
-        assert_eq!(shared.gpu_wind(), Some(g));
+        assert_eq!(GpuWind::of(&shared), Some(g));
         let gusts = SineGusts {
             mean: Vec3::X,
             amplitude: 0.5,
             wavelength: 3.0,
         };
-        assert_eq!(WindSource::gpu_wind(&gusts), None);
+        assert_eq!(GpuWind::of(&gusts), None);
         assert_eq!(std::mem::size_of::<GpuWindParams>(), 80);
     }
 }
