@@ -170,7 +170,7 @@ fn bench_directable(c: &mut Criterion) {
     let positions = scattered_points(points, 30.0, 0.1, 10.0);
     let plane = Arc::new(WindField::generate(&config(FieldLayout::Plane, 256)).expect("valid"));
     let blast = Arc::new(RadialBlast::new(Vec3::new(0.0, 0.5, 0.0), 60.0, 1.0, 1.5).expect("ok"));
-    blast.trigger(0.0);
+    blast.trigger(0.0).expect("0 s is a time");
     let devil = DustDevil::new(Vec3::new(8.0, 0.0, -5.0), 40.0, 1.5, 3.0, 15.0).expect("ok");
     let wake = MovingWake::new(
         Vec3::new(-5.0, 0.5, 3.0),

@@ -334,7 +334,7 @@ fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
         .all(|&s| field.phase(s).unwrap() == Phase::Resting));
     // The blast: lifted exactly where its speed exceeds the threshold (margins of ±5 %
     // leave out the petals the f32 sums could put either side).
-    blast.trigger(field.time());
+    blast.trigger(field.time()).unwrap();
     let t = field.time();
     field.step(1.0 / 60.0).unwrap();
     let (mut lifted, mut stayed) = (0, 0);

@@ -1,21 +1,16 @@
 //! The error type of the exporter.
 
+use freefall_core::InvalidParameter;
 use thiserror::Error;
 
 /// Everything that can go wrong when recording or writing a bake. Bad input is reported,
 /// never clamped.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum BakeError {
     /// A parameter is out of its range (count, fps, duration, tolerance, spacing, …).
-    #[error("{name} must be {expected}, got {}", Shortest(*value))]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] InvalidParameter),
     /// The `.bin` file name of a `.gltf` is empty or contains a path separator.
     #[error("the .bin name must be a plain file name without '/' or '\\', got {0:?}")]
     InvalidBinName(String),
@@ -62,46 +57,20 @@ pub enum BakeError {
     TooLarge(u64),
 }
 
-/// A rejected value as short as it reads back: the parameters are f32s carried as f64, so
-/// an f32 prints as the f32 it is (`1e30`, `1000.0001`), not the f64 digits of its
-/// conversion (`1000000015047466200000000000000`, `1000.0001220703125`).
-struct Shortest(f64);
-
-impl std::fmt::Display for Shortest {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let v = self.0;
-        if v.fract() == 0.0 && v.abs() < 9.0e15 {
-            // A count or a whole number: all its digits.
-            return write!(f, "{v}");
-        }
-        let as_f32 = v as f32;
-        if f64::from(as_f32) == v || v.is_nan() {
-            write!(f, "{as_f32:?}")
-        } else {
-            write!(f, "{v:?}")
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn rejected_values_print_as_short_as_they_read_back() {
-        // Issue 29 item 12: `--fps 1e30` printed 1000000015047466200000000000000.
-        let e = |value: f64| {
-            BakeError::InvalidParameter {
-                name: "fps",
-                value,
-                expected: "in (0, 1000]",
-            }
-            .to_string()
+        // `--fps 1e30` once printed as 1000000015047466200000000000000: the value is kept
+        // as the f32 the caller gave, not its f64 widening.
+        let e = |value: &dyn std::fmt::Debug| {
+            BakeError::from(InvalidParameter::new("fps", value, "in (0, 1000]")).to_string()
         };
-        assert!(e(f64::from(1e30f32)).ends_with("got 1e30"), "{}", e(1e30));
-        assert!(e(f64::from(1000.0001f32)).ends_with("got 1000.0001"));
-        assert!(e(4294967296.0).ends_with("got 4294967296"));
-        assert!(e(0.1).ends_with("got 0.1"));
-        assert!(e(f64::NAN).ends_with("got NaN"));
+        assert_eq!(e(&1e30f32), "fps = 1e30 is invalid: expected in (0, 1000]");
+        assert!(e(&1000.0001f32).contains("= 1000.0001 "));
+        assert!(e(&4294967296u64).contains("= 4294967296 "));
+        assert!(e(&f32::NAN).contains("= NaN "));
     }
 }

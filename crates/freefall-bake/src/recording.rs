@@ -9,6 +9,7 @@ use freefall_core::synthesis::{Preset, Release, Synthesizer, TrajectorySample};
 use freefall_core::wind::SineGusts;
 
 use crate::error::BakeError;
+use freefall_core::InvalidParameter;
 
 /// How the baked objects look: the mesh outline and proportions and the material colour.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,22 +32,22 @@ impl Appearance {
     /// [`BakeError::InvalidParameter`] naming `appearance.aspect` or `appearance.tint`.
     pub fn validate(&self) -> Result<(), BakeError> {
         if !(self.aspect.is_finite() && self.aspect > 0.0) {
-            return Err(BakeError::InvalidParameter {
-                name: "appearance.aspect",
-                value: f64::from(self.aspect),
-                expected: "finite and > 0",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "appearance.aspect",
+                self.aspect,
+                "finite and > 0",
+            )));
         }
         if let Some(&c) = self
             .tint
             .iter()
             .find(|c| !(c.is_finite() && (0.0..=1.0).contains(*c)))
         {
-            return Err(BakeError::InvalidParameter {
-                name: "appearance.tint",
-                value: f64::from(c),
-                expected: "finite and in [0, 1] on every channel",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "appearance.tint",
+                c,
+                "finite and in [0, 1] on every channel",
+            )));
         }
         Ok(())
     }
@@ -199,11 +200,11 @@ fn check_fps(fps: f32) -> Result<(), BakeError> {
     if fps.is_finite() && fps > 0.0 && fps <= 1000.0 {
         Ok(())
     } else {
-        Err(BakeError::InvalidParameter {
-            name: "fps",
-            value: fps as f64,
-            expected: "in (0, 1000] frames per second",
-        })
+        Err(BakeError::from(InvalidParameter::new(
+            "fps",
+            fps,
+            "in (0, 1000] frames per second",
+        )))
     }
 }
 
@@ -211,11 +212,11 @@ fn check_seconds(seconds: f32) -> Result<(), BakeError> {
     if seconds.is_finite() && seconds > 0.0 {
         Ok(())
     } else {
-        Err(BakeError::InvalidParameter {
-            name: "seconds",
-            value: seconds as f64,
-            expected: "finite and > 0 s",
-        })
+        Err(BakeError::from(InvalidParameter::new(
+            "seconds",
+            seconds,
+            "finite and > 0 s",
+        )))
     }
 }
 
@@ -228,11 +229,7 @@ fn check_count(
     if n >= 1 && n <= max {
         Ok(())
     } else {
-        Err(BakeError::InvalidParameter {
-            name,
-            value: n as f64,
-            expected,
-        })
+        Err(BakeError::from(InvalidParameter::new(name, n, expected)))
     }
 }
 
@@ -287,11 +284,11 @@ impl Bake {
         )?;
         check_fps(spec.fps)?;
         if !(spec.spacing.is_finite() && spec.spacing >= 0.0) {
-            return Err(BakeError::InvalidParameter {
-                name: "spacing",
-                value: spec.spacing as f64,
-                expected: "finite and >= 0 m",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "spacing",
+                spec.spacing,
+                "finite and >= 0 m",
+            )));
         }
         let synth = synthesizer.clone().with_markov(spec.preset.markov());
         let columns = (spec.count as f64).sqrt().ceil() as usize;
@@ -372,18 +369,18 @@ impl Bake {
             STORM_HINT,
         )?;
         if !(spec.height.is_finite() && spec.height > 0.0) {
-            return Err(BakeError::InvalidParameter {
-                name: "height",
-                value: spec.height as f64,
-                expected: "finite and > 0 m",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "height",
+                spec.height,
+                "finite and > 0 m",
+            )));
         }
         if !spec.wind.is_finite() {
-            return Err(BakeError::InvalidParameter {
-                name: "wind",
-                value: spec.wind as f64,
-                expected: "finite m/s",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "wind",
+                spec.wind,
+                "finite m/s",
+            )));
         }
         let mut motions = MotionLibrary::new(60.0)?;
         let tint = Appearance::of_preset(&spec.preset).tint;
@@ -431,11 +428,11 @@ impl Bake {
         appearance.validate()?;
         let count = (f64::from(seconds) * f64::from(fps)).round().max(1.0);
         if count > 1e6 {
-            return Err(BakeError::InvalidParameter {
-                name: "frames (seconds x fps)",
-                value: count,
-                expected: "at most 1 000 000",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "frames (seconds x fps)",
+                count,
+                "at most 1 000 000",
+            )));
         }
         check_samples(
             field.capacity() as u64,

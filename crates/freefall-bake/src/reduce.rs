@@ -24,6 +24,7 @@
 use glam::{Quat, Vec3};
 
 use crate::error::BakeError;
+use freefall_core::InvalidParameter;
 
 /// The largest rotation between two consecutive kept rotation keys, degrees.
 pub const MAX_KEY_ROTATION_DEGREES: f32 = 120.0;
@@ -48,18 +49,18 @@ impl Tolerance {
     /// A checked tolerance: both values finite and ≥ 0, the angle at most 180°.
     pub fn new(position: f32, angle_degrees: f32) -> Result<Tolerance, BakeError> {
         if !(position.is_finite() && position >= 0.0) {
-            return Err(BakeError::InvalidParameter {
-                name: "position tolerance",
-                value: position as f64,
-                expected: "finite and >= 0 m",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "position tolerance",
+                position,
+                "finite and >= 0 m",
+            )));
         }
         if !(angle_degrees.is_finite() && (0.0..=180.0).contains(&angle_degrees)) {
-            return Err(BakeError::InvalidParameter {
-                name: "angle tolerance",
-                value: angle_degrees as f64,
-                expected: "in [0, 180] degrees",
-            });
+            return Err(BakeError::from(InvalidParameter::new(
+                "angle tolerance",
+                angle_degrees,
+                "in [0, 180] degrees",
+            )));
         }
         Ok(Tolerance {
             position,

@@ -46,6 +46,7 @@ pub mod body;
 pub mod dimensionless;
 pub mod harmonic;
 pub mod integrate;
+mod invalid_parameter;
 pub mod ode;
 pub mod phase_diagram;
 mod regime;
@@ -61,5 +62,6 @@ pub mod world;
 
 pub use bytemuck;
 pub use glam;
+pub use invalid_parameter::InvalidParameter;
 pub use regime::{ParseRegimeError, Regime};
 pub use seeded_rng::{seeded_rng, SeededRng};

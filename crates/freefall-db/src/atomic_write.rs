@@ -50,6 +50,7 @@ use std::path::{Path, PathBuf};
 
 /// Why a file could not be written. The message names the file and the step that failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum WriteError {
     /// The destination exists and is not a regular file.
     #[error("cannot write {path}: it is {kind}, not a regular file")]

@@ -276,7 +276,7 @@ impl Storm {
             }
         }
         if let (Some(b), Some(t)) = (&blast, world.blast_at) {
-            b.trigger(start_time + t);
+            b.trigger(start_time + t)?;
         }
         Ok(Storm {
             field,
@@ -422,7 +422,8 @@ impl Storm {
     }
 
     /// Fires the blast now at `position` (m; a point under the ground is lifted to
-    /// [`BLAST_HEIGHT`] above it). Returns false on the GPU path, which has no blast.
+    /// [`BLAST_HEIGHT`] above it). Returns false on the GPU path, which has no blast, and
+    /// for a point the blast cannot be moved to (not finite, or beyond the world's extent).
     pub fn blast(&mut self, position: Vec3) -> bool {
         let Some(b) = &self.blast else {
             return false;
@@ -431,13 +432,12 @@ impl Storm {
             .field
             .ground()
             .height(freefall_core::glam::Vec2::new(position.x, position.z));
-        b.set_position(Vec3::new(
+        let at = Vec3::new(
             position.x,
             position.y.max(ground + BLAST_HEIGHT),
             position.z,
-        ));
-        b.trigger(self.field_time());
-        true
+        );
+        b.set_position(at).is_ok() && b.trigger(self.field_time()).is_ok()
     }
 
     /// The hills and colliders to draw (empty for a flat ground without a collider) and an

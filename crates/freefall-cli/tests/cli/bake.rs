@@ -176,11 +176,11 @@ fn bad_arguments_are_one_line_errors() {
         // Issue 29 items 12 and 13: long digit strings of f32s, "got inf" for 1e308.
         (
             vec!["--preset", "coin", "--fps", "1e30", "--out", o],
-            "got 1e30",
+            "fps = 1e30 is invalid",
         ),
         (
             vec!["--preset", "coin", "--fps", "1000.0001", "--out", o],
-            "got 1000.0001\n",
+            "= 1000.0001 is invalid",
         ),
         (
             vec!["--preset", "coin", "--storm", "1e308", "--out", o],

@@ -2,12 +2,17 @@
 
 use thiserror::Error;
 
+use crate::InvalidParameter;
+
 /// Everything that can go wrong when building or sampling a wind field.
 ///
 /// Bad input is always reported, never clamped and never turned into NaN.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum WindError {
+    /// A value a parameter does not accept (a source moved out of the world, a NaN time).
+    #[error(transparent)]
+    InvalidParameter(#[from] InvalidParameter),
     /// A parameter was NaN or infinite.
     #[error("{name} must be finite, got {value:?}")]
     NonFinite {

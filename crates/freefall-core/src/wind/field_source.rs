@@ -108,7 +108,7 @@ mod tests {
         let blast = std::sync::Arc::new(
             RadialBlast::new(Vec3::new(1.0, 0.5, 2.5), 150.0, 0.5, f32::INFINITY).unwrap(),
         );
-        blast.trigger(0.0);
+        blast.trigger(0.0).unwrap();
         let local = LocalWind::new(f.clone()).with(blast.clone());
         local.sample_over_ground(&ps, &ground, 0.3, &mut over);
         WindSource::sample(&f, &above, 0.3, &mut direct);

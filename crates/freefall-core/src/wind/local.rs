@@ -24,6 +24,7 @@ use super::error::{finite, positive, WindError};
 use super::source::{WindSample, WindSource};
 use super::MAX_WIND_SPEED;
 use crate::world::{within_extent, MAX_EXTENT};
+use crate::InvalidParameter;
 
 /// A local wind source: a velocity field added on top of a base wind.
 pub trait LocalSource: Send + Sync {
@@ -296,11 +297,15 @@ impl RadialBlast {
         })
     }
 
-    /// Moves the centre (ignored if not finite or beyond [`MAX_EXTENT`]).
-    pub fn set_position(&self, centre: Vec3) {
-        if within_extent(centre) {
-            self.centre.store(centre);
-        }
+    /// Moves the centre.
+    ///
+    /// # Errors
+    /// [`WindError::InvalidParameter`] (and no move) for a centre not finite or beyond
+    /// [`MAX_EXTENT`].
+    pub fn set_position(&self, centre: Vec3) -> Result<(), WindError> {
+        check_position("blast centre", centre)?;
+        self.centre.store(centre);
+        Ok(())
     }
 
     /// The centre, m.
@@ -309,11 +314,18 @@ impl RadialBlast {
     }
 
     /// Starts (or restarts) the blast at field time `time`, seconds; `f64::NEG_INFINITY`
-    /// means "has always been blowing" (a steady outflow when τ is infinite). NaN is ignored.
-    pub fn trigger(&self, time: f64) {
-        if !time.is_nan() {
-            self.start.store(time.to_bits(), Ordering::Relaxed);
+    /// means "has always been blowing" (a steady outflow when τ is infinite).
+    ///
+    /// # Errors
+    /// [`WindError::InvalidParameter`] (and no change) for a NaN time.
+    pub fn trigger(&self, time: f64) -> Result<(), WindError> {
+        if time.is_nan() {
+            return Err(
+                InvalidParameter::new("blast trigger time", time, "a time, s (not NaN)").into(),
+            );
         }
+        self.start.store(time.to_bits(), Ordering::Relaxed);
+        Ok(())
     }
 
     /// The volume flux Q(t) at field time `time`, m³/s (0 before the trigger).
@@ -408,11 +420,15 @@ impl DustDevil {
         2.0 * PI * core_radius * peak_speed / LAMB_OSEEN_PEAK_SPEED
     }
 
-    /// Moves the base (ignored if not finite or beyond [`MAX_EXTENT`]).
-    pub fn set_position(&self, base: Vec3) {
-        if within_extent(base) {
-            self.base.store(base);
-        }
+    /// Moves the base.
+    ///
+    /// # Errors
+    /// [`WindError::InvalidParameter`] (and no move) for a base not finite or beyond
+    /// [`MAX_EXTENT`].
+    pub fn set_position(&self, base: Vec3) -> Result<(), WindError> {
+        check_position("dust devil base", base)?;
+        self.base.store(base);
+        Ok(())
     }
 
     /// The base, m.
@@ -505,19 +521,33 @@ impl MovingWake {
         })
     }
 
-    /// Moves the body (ignored if not finite or beyond [`MAX_EXTENT`]).
-    pub fn set_position(&self, position: Vec3) {
-        if within_extent(position) {
-            self.position.store(position);
-        }
+    /// Moves the body.
+    ///
+    /// # Errors
+    /// [`WindError::InvalidParameter`] (and no move) for a position not finite or beyond
+    /// [`MAX_EXTENT`].
+    pub fn set_position(&self, position: Vec3) -> Result<(), WindError> {
+        check_position("wake body position", position)?;
+        self.position.store(position);
+        Ok(())
     }
 
-    /// Sets the body's velocity, m/s (ignored if not finite or so fast that the wake would
-    /// blow faster than [`MAX_WIND_SPEED`]).
-    pub fn set_velocity(&self, velocity: Vec3) {
-        if velocity.is_finite() && wake_peak(velocity, self.lift) <= MAX_WIND_SPEED {
-            self.velocity.store(velocity);
+    /// Sets the body's velocity, m/s.
+    ///
+    /// # Errors
+    /// [`WindError::InvalidParameter`] (and no change) for a velocity not finite or so fast
+    /// that the wake would blow faster than [`MAX_WIND_SPEED`].
+    pub fn set_velocity(&self, velocity: Vec3) -> Result<(), WindError> {
+        if !(velocity.is_finite() && wake_peak(velocity, self.lift) <= MAX_WIND_SPEED) {
+            return Err(InvalidParameter::new(
+                "wake body velocity",
+                velocity,
+                "finite, with a wake peak at most MAX_WIND_SPEED",
+            )
+            .into());
         }
+        self.velocity.store(velocity);
+        Ok(())
     }
 
     /// The body's position, m.
@@ -528,6 +558,15 @@ impl MovingWake {
     /// The body's velocity, m/s.
     pub fn velocity(&self) -> Vec3 {
         self.velocity.load()
+    }
+}
+
+/// Refuses a source position a setter cannot hold: not finite or beyond [`MAX_EXTENT`].
+fn check_position(name: &'static str, p: Vec3) -> Result<(), WindError> {
+    if within_extent(p) {
+        Ok(())
+    } else {
+        Err(InvalidParameter::new(name, p, "finite and within ±1e6 m (world::MAX_EXTENT)").into())
     }
 }
 
@@ -659,7 +698,7 @@ mod tests {
         assert_eq!(d.velocity_at(Vec3::new(0.0, 10.0, 0.0), 0.0), Vec3::ZERO);
         assert!(d.velocity_at(Vec3::new(0.0, 2.0, 30.0), 0.0).length() < 1e-30);
         // Moving it moves the field.
-        d.set_position(Vec3::new(50.0, 0.0, 0.0));
+        d.set_position(Vec3::new(50.0, 0.0, 0.0)).unwrap();
         assert!(close(
             d.velocity_at(Vec3::new(50.0, 0.0, 0.0), 0.0).y,
             4.0,
@@ -674,7 +713,7 @@ mod tests {
         let c = b.position();
         let p = c + Vec3::new(2.0, 1.0, -2.0);
         assert_eq!(b.velocity_at(p, 10.0), Vec3::ZERO, "off until triggered");
-        b.trigger(10.0);
+        b.trigger(10.0).unwrap();
         assert_eq!(
             b.velocity_at(p, 9.99),
             Vec3::ZERO,
@@ -712,7 +751,7 @@ mod tests {
         assert!(b.velocity_at(c + Vec3::splat(1e4), 10.0).length() < 1e-7);
         // A steady outflow (downwash) from −∞ with τ = ∞.
         let steady = RadialBlast::new(Vec3::ZERO, q, a, f32::INFINITY).unwrap();
-        steady.trigger(f64::NEG_INFINITY);
+        steady.trigger(f64::NEG_INFINITY).unwrap();
         assert!(close(steady.flux_at(1e6), q, 0.0));
     }
 
@@ -749,17 +788,17 @@ mod tests {
         assert!(w.velocity_at(-dir * 19.9, 0.0).length() < 0.01);
         assert!(w.velocity_at(side * 10.0, 0.0).length() < 1e-12);
         // Speed-dependent: double the speed, double the wake; stopped, no wake.
-        w.set_velocity(Vec3::new(6.0, 0.0, 8.0));
+        w.set_velocity(Vec3::new(6.0, 0.0, 8.0)).unwrap();
         assert!(close(
             w.velocity_at(-dir * 2.0, 0.0).dot(dir),
             10.0 * (1.0 + 2.0 / l).powf(-2.0 / 3.0),
             1e-5
         ));
-        w.set_velocity(Vec3::ZERO);
+        w.set_velocity(Vec3::ZERO).unwrap();
         assert_eq!(w.velocity_at(-dir * 2.0, 0.0), Vec3::ZERO);
         // Moves with its body.
-        w.set_velocity(Vec3::new(3.0, 0.0, 4.0));
-        w.set_position(Vec3::new(10.0, 0.0, 10.0));
+        w.set_velocity(Vec3::new(3.0, 0.0, 4.0)).unwrap();
+        w.set_position(Vec3::new(10.0, 0.0, 10.0)).unwrap();
         assert!(close(
             w.velocity_at(Vec3::new(10.0, 0.0, 10.0), 0.0).dot(dir),
             5.0,
@@ -776,7 +815,7 @@ mod tests {
         };
         let wind = LocalWind::new(base).with(blast.clone()).with(devil);
         assert_eq!(wind.len(), 2);
-        blast.trigger(0.0);
+        blast.trigger(0.0).unwrap();
         let ps = [
             Vec3::new(1.0, 1.0, 0.0),
             Vec3::new(4.5, 0.5, 0.5),
@@ -791,7 +830,7 @@ mod tests {
         }
         assert_eq!(out[2].velocity, base.velocity, "no NaN from a bad position");
         // Moving the blast through the game's handle changes the composed wind.
-        blast.set_position(Vec3::new(100.0, 0.0, 0.0));
+        blast.set_position(Vec3::new(100.0, 0.0, 0.0)).unwrap();
         let mut moved = [WindSample::default(); 3];
         wind.sample(&ps, 0.5, &mut moved);
         assert_ne!(moved[0], out[0]);
@@ -806,6 +845,36 @@ mod tests {
         assert!(DustDevil::new(Vec3::ZERO, 1.0, 0.0, 1.0, 1.0).is_err());
         assert!(MovingWake::new(Vec3::ZERO, Vec3::X, 1.0, 1.0, 1.0, -0.1).is_err());
         assert!(MovingWake::new(Vec3::ZERO, Vec3::INFINITY, 1.0, 1.0, 1.0, 0.1).is_err());
+    }
+
+    /// Moving a source off the world or to a non-number is refused and leaves it where it
+    /// was (it used to be ignored without a word).
+    #[test]
+    fn bad_moves_are_refused_and_change_nothing() {
+        let blast = RadialBlast::new(Vec3::ONE, 1.0, 1.0, 1.0).unwrap();
+        let devil = DustDevil::new(Vec3::ONE, 1.0, 1.0, 1.0, 1.0).unwrap();
+        let wake = MovingWake::new(Vec3::ONE, Vec3::X, 0.3, 1.0, 5.0, 0.5).unwrap();
+        for bad in [
+            Vec3::NAN,
+            Vec3::new(0.0, f32::INFINITY, 0.0),
+            Vec3::splat(2e6),
+        ] {
+            let refused = |r: Result<(), WindError>| matches!(r, Err(WindError::InvalidParameter(ref p)) if p.expected.contains("MAX_EXTENT"));
+            assert!(refused(blast.set_position(bad)), "{bad}");
+            assert!(refused(devil.set_position(bad)), "{bad}");
+            assert!(refused(wake.set_position(bad)), "{bad}");
+        }
+        assert_eq!(
+            (blast.position(), devil.position(), wake.position()),
+            (Vec3::ONE, Vec3::ONE, Vec3::ONE)
+        );
+        assert!(blast.trigger(f64::NAN).is_err());
+        assert_eq!(blast.flux_at(1e9), 0.0); // never triggered
+        assert!(wake.set_velocity(Vec3::splat(f32::NAN)).is_err());
+        assert!(wake.set_velocity(Vec3::X * 1e9).is_err());
+        assert_eq!(wake.velocity(), Vec3::X);
+        let message = blast.set_position(Vec3::NAN).unwrap_err().to_string();
+        assert_eq!(message, "blast centre = Vec3(NaN, NaN, NaN) is invalid: expected finite and within ±1e6 m (world::MAX_EXTENT)");
     }
 
     /// Found by fuzzing (`fuzz/fuzz_targets/wind_params.rs`): a blast of 2.3·10¹¹ m³/s with
@@ -837,7 +906,7 @@ mod tests {
         let a = MIN_SOURCE_SIZE;
         let flux = (MAX_WIND_SPEED * 4.0 * std::f64::consts::PI * f64::from(a * a) / 0.385) as f32;
         let blast = RadialBlast::new(o, flux, a, f32::INFINITY).unwrap();
-        blast.trigger(0.0);
+        blast.trigger(0.0).unwrap();
         let gamma = DustDevil::circulation_for_peak(MAX_WIND_SPEED as f32 * 0.999, a);
         let devil = DustDevil::new(o, gamma, a, MAX_WIND_SPEED as f32, a).unwrap();
         let fastest = (MAX_WIND_SPEED as f32 * 0.999) / (1.0 + MAX_LIFT * MAX_LIFT).sqrt();

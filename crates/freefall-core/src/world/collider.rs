@@ -5,6 +5,7 @@ use glam::{Quat, Vec3};
 
 use super::error::WorldError;
 use super::{within_extent, MAX_EXTENT};
+use crate::InvalidParameter;
 
 /// A solid shape petals cannot enter. World frame, metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,23 +64,33 @@ impl Collider {
     /// half extents are > 0 and at most [`MAX_EXTENT`], and a box's rotation is a unit
     /// quaternion (within 1e-4). Within these bounds every distance and contact is finite.
     pub fn validate(&self) -> Result<(), WorldError> {
-        let bad = |name, expected| Err(WorldError::InvalidParameter { name, expected });
+        let bad = |name, value: &dyn std::fmt::Debug, expected| {
+            Err(InvalidParameter::new(name, value, expected).into())
+        };
         let size = |r: f32| r.is_finite() && r > 0.0 && r <= MAX_EXTENT;
         match *self {
             Collider::Sphere { center, radius } => {
                 if !within_extent(center) {
-                    return bad("sphere center", "finite and within ±1e6 m (MAX_EXTENT)");
+                    return bad(
+                        "sphere center",
+                        &center,
+                        "finite and within ±1e6 m (MAX_EXTENT)",
+                    );
                 }
                 if !size(radius) {
-                    return bad("sphere radius", "finite, > 0 and at most 1e6 m");
+                    return bad("sphere radius", &radius, "finite, > 0 and at most 1e6 m");
                 }
             }
             Collider::Capsule { a, b, radius } => {
                 if !(within_extent(a) && within_extent(b)) {
-                    return bad("capsule ends", "finite and within ±1e6 m (MAX_EXTENT)");
+                    return bad(
+                        "capsule ends",
+                        &[a, b],
+                        "finite and within ±1e6 m (MAX_EXTENT)",
+                    );
                 }
                 if !size(radius) {
-                    return bad("capsule radius", "finite, > 0 and at most 1e6 m");
+                    return bad("capsule radius", &radius, "finite, > 0 and at most 1e6 m");
                 }
             }
             Collider::Cuboid {
@@ -88,16 +99,21 @@ impl Collider {
                 rotation,
             } => {
                 if !within_extent(center) {
-                    return bad("box center", "finite and within ±1e6 m (MAX_EXTENT)");
+                    return bad(
+                        "box center",
+                        &center,
+                        "finite and within ±1e6 m (MAX_EXTENT)",
+                    );
                 }
                 if !(half_extents.min_element() > 0.0 && within_extent(half_extents)) {
                     return bad(
                         "box half extents",
+                        &half_extents,
                         "finite, > 0 and at most 1e6 m on every axis",
                     );
                 }
                 if !(rotation.is_finite() && (rotation.length() - 1.0).abs() <= 1e-4) {
-                    return bad("box rotation", "a finite unit quaternion");
+                    return bad("box rotation", &rotation, "a finite unit quaternion");
                 }
             }
         }
@@ -254,7 +270,7 @@ mod tests {
             Collider::cuboid(Vec3::ZERO, Vec3::splat(3e38)),
         ] {
             assert!(
-                matches!(c.validate(), Err(WorldError::InvalidParameter { .. })),
+                matches!(c.validate(), Err(WorldError::InvalidParameter(_))),
                 "{c:?}"
             );
         }

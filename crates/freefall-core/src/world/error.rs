@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::InvalidParameter;
+
 /// What can be wrong with a ground or a collider. Bad input is reported, never clamped.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -43,11 +45,6 @@ pub enum WorldError {
         value: f32,
     },
     /// A length, position or direction parameter is not finite or out of range.
-    #[error("`{name}` is out of range: {expected}")]
-    InvalidParameter {
-        /// Name of the parameter.
-        name: &'static str,
-        /// The accepted range, in words.
-        expected: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] InvalidParameter),
 }

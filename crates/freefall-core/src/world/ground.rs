@@ -3,6 +3,7 @@
 use glam::{Vec2, Vec3};
 
 use super::error::WorldError;
+use crate::InvalidParameter;
 
 /// A ground surface y = h(x, z): a height and an upward unit normal at every horizontal
 /// position `(x, z)` (metres; a [`Vec2`] holds x in `.x` and z in `.y`).
@@ -61,10 +62,7 @@ impl FlatGround {
     /// The plane y = `height` (metres, finite).
     pub fn new(height: f32) -> Result<Self, WorldError> {
         if !height.is_finite() {
-            return Err(WorldError::InvalidParameter {
-                name: "height",
-                expected: "finite m",
-            });
+            return Err(InvalidParameter::new("height", height, "finite m").into());
         }
         Ok(FlatGround { height })
     }
@@ -120,17 +118,16 @@ impl SlopedGround {
     /// normalised here, y component ≥ [`SlopedGround::MIN_NORMAL_Y`] after that).
     pub fn new(point: Vec3, normal: Vec3) -> Result<Self, WorldError> {
         if !point.is_finite() {
-            return Err(WorldError::InvalidParameter {
-                name: "point",
-                expected: "finite m",
-            });
+            return Err(InvalidParameter::new("point", point, "finite m").into());
         }
         let n = normal.normalize_or_zero();
         if !(n.is_finite() && n.y >= Self::MIN_NORMAL_Y) {
-            return Err(WorldError::InvalidParameter {
-                name: "normal",
-                expected: "finite, non-zero, pointing up (y >= 0.01 once normalised)",
-            });
+            return Err(InvalidParameter::new(
+                "normal",
+                normal,
+                "finite, non-zero, pointing up (y >= 0.01 once normalised)",
+            )
+            .into());
         }
         Ok(SlopedGround { point, normal: n })
     }
@@ -140,10 +137,12 @@ impl SlopedGround {
     pub fn rising(point: Vec3, direction: Vec2, slope: f32) -> Result<Self, WorldError> {
         let d = direction.normalize_or_zero();
         if !(d.is_finite() && d != Vec2::ZERO && (0.0..=89f32.to_radians()).contains(&slope)) {
-            return Err(WorldError::InvalidParameter {
-                name: "direction / slope",
-                expected: "a finite non-zero direction and a slope in [0, 89] degrees",
-            });
+            return Err(InvalidParameter::new(
+                "direction / slope",
+                (direction, slope),
+                "a finite non-zero direction and a slope in [0, 89] degrees",
+            )
+            .into());
         }
         let (s, c) = slope.sin_cos();
         SlopedGround::new(point, Vec3::new(-s * d.x, c, -s * d.y))

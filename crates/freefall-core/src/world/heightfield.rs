@@ -5,6 +5,7 @@ use glam::{Vec2, Vec3};
 use super::error::WorldError;
 use super::ground::Ground;
 use super::MAX_EXTENT;
+use crate::InvalidParameter;
 
 /// A ground from an `nx × nz` grid of heights `spacing` metres apart, sample (i, j) at
 /// `(origin.x + i·spacing, origin.y + j·spacing)` in (x, z), interpolated bilinearly within
@@ -73,23 +74,26 @@ impl Heightfield {
             return Err(WorldError::HeightOutOfRange { index, value });
         }
         if !(origin.is_finite() && origin.abs().max_element() <= MAX_EXTENT) {
-            return Err(WorldError::InvalidParameter {
-                name: "origin",
-                expected: "finite and within ±1e6 m (MAX_EXTENT)",
-            });
+            return Err(InvalidParameter::new(
+                "origin",
+                origin,
+                "finite and within ±1e6 m (MAX_EXTENT)",
+            )
+            .into());
         }
         if !(spacing.is_finite() && (Self::MIN_SPACING..=MAX_EXTENT).contains(&spacing)) {
-            return Err(WorldError::InvalidParameter {
-                name: "spacing",
-                expected: "finite and in [1e-6, 1e6] m",
-            });
+            return Err(
+                InvalidParameter::new("spacing", spacing, "finite and in [1e-6, 1e6] m").into(),
+            );
         }
         let far = origin + Vec2::new((nx - 1) as f32, (nz - 1) as f32) * spacing;
         if !(far.is_finite() && far.abs().max_element() <= MAX_EXTENT) {
-            return Err(WorldError::InvalidParameter {
-                name: "grid extent",
-                expected: "origin + (n - 1) * spacing within ±1e6 m (MAX_EXTENT)",
-            });
+            return Err(InvalidParameter::new(
+                "grid extent",
+                far,
+                "origin + (n - 1) * spacing within ±1e6 m (MAX_EXTENT)",
+            )
+            .into());
         }
         let max = heights.iter().copied().fold(f32::NEG_INFINITY, f32::max);
         let min = heights.iter().copied().fold(f32::INFINITY, f32::min);
@@ -240,7 +244,7 @@ mod tests {
             assert!(
                 matches!(
                     Heightfield::new(origin, spacing, 2, 2, &[0.0; 4]),
-                    Err(WorldError::InvalidParameter { .. })
+                    Err(WorldError::InvalidParameter(_))
                 ),
                 "{origin} {spacing}"
             );
