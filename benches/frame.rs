@@ -1,4 +1,4 @@
-//! Per-frame cost of the many-petal runtime (issue 6), against three baselines measured in
+//! Per-frame cost of the many-petal runtime, against three baselines measured in
 //! the same criterion group so the ratios come from one run:
 //!
 //! - `runtime_step`: `PetalField::step(1/60 s)` — motion-table playback, wind displacement,
@@ -6,10 +6,10 @@
 //!   thesis's own layout (§5.2: one 2D field scaled to each height by the log law, four
 //!   nodes per sample);
 //! - `runtime_step_volume`: the same in a 64³ spectral volume (eight nodes per sample, a
-//!   3 MB grid; what `runtime_step` used before issue 15);
+//!   3 MB grid), for wind that varies in height by more than the log law;
 //! - `runtime_step_world`: the same step on rolling hills (a 161 × 161 heightfield), with
 //!   four colliders (table, ball, capsule, tilted roof) and the gust/calm envelope over the
-//!   spectral wind plane (issue 12);
+//!   spectral wind plane: what the world features add;
 //! - `memcpy_instances`: copying the same number of 48-byte `Instance`s (read + write of
 //!   the output buffer: the memory-bandwidth floor), parallel like the others;
 //! - `apw_rk4`: one classic RK4 step per petal of the Andersen–Pesavento–Wang ODE at the same

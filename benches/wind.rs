@@ -1,4 +1,4 @@
-//! Cost of the wind field (issue 5) at the thesis's sizes (Tables 5.2 and 5.3):
+//! Cost of the wind field at the thesis's sizes (Tables 5.2 and 5.3):
 //!
 //! - `wind_2d/{generate,bare_fft}/N`: a full N² plane (`WindField::generate`: random-phase
 //!   spectrum, inverse FFTs of u, v, w, interleaving, statistics) beside the bare inverse

@@ -1,9 +1,9 @@
-//! Proves the per-frame update allocates nothing (issue 6): a counting global allocator
+//! Proves the per-frame update allocates nothing: a counting global allocator
 //! counts every allocation made while `PetalField::step` runs after warm-up, on the threads
 //! that run it (the rayon pool's workers). Allocations of other threads — the test harness
 //! prints "has been running for over 60 seconds" from its own thread on a loaded machine —
 //! are not the kernel's and are not counted. The frames include what a game does between
-//! steps (issue 11): bursts of thrown petals, catching the nearest petal, fading one out, a
+//! steps: bursts of thrown petals, catching the nearest petal, fading one out, a
 //! paused frame.
 //!
 //! Its own test binary, because the global allocator is process-wide.

@@ -3,7 +3,7 @@
 //! bytes and floats. A small field (a few petals of the demo library) is recorded with
 //! `Bake::record` and written with `GltfAsset::new` and `glb()`. Whatever the input: `Ok`
 //! or a `BakeError`, never a panic; a written file's JSON never holds `null` for a number
-//! (issue 29: a NaN aspect or tint was written as `null`).
+//! (a NaN aspect or tint would be written as `null`).
 #![no_main]
 
 use freefall_bake::{Appearance, Bake, GltfAsset, Tolerance};

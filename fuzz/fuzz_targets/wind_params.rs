@@ -4,7 +4,7 @@
 //! and 1e38 included). Whatever the input: construction gives `Ok` or a `WindError`, never
 //! a panic; an accepted envelope's level lies in [0, 1] at any time; an accepted local wind
 //! gives finite samples at points of the world (within `MAX_EXTENT`). libFuzzer's `-timeout` catches an unbounded
-//! evaluation (issue 29's tiny gust spells hung `level`).
+//! evaluation (tiny gust spells could hang `level`).
 #![no_main]
 
 use freefall_core::glam::Vec3;

@@ -179,7 +179,7 @@ fn the_same_seed_gives_different_bodies_unrelated_falls() {
     }
 }
 
-/// Prints the mixes quoted in docs/physics-corrections.md:
+/// Prints the mixes quoted in `docs/physics.md#reference-body`:
 /// `cargo test --test integration body_motion::print_mixes -- --ignored --nocapture`.
 #[test]
 #[ignore]

@@ -341,7 +341,7 @@ fn rows() -> Vec<Row> {
         note: "the diagram's Re ≈ 100 edge is a band now, so 1 mm disks can tumble, but a \
                diagram whose motions change monotonically with Re cannot reverse the order",
     });
-    // Glide angles of tumbling (issue 26, item 3): a disk's own, a plate's still the paper's.
+    // Glide angles of tumbling: a disk's own, a plate's still the paper's.
     let disk = tinklenberg_disk(0.003);
     let glides = tumbling_glides(&disk, &Fluid::AIR_20C, 1.0, 800);
     let under = glides.iter().filter(|&&g| g < 20.0).count();

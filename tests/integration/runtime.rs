@@ -1,4 +1,4 @@
-//! Integration tests of the many-petal runtime through the facade (issue 6).
+//! Integration tests of the many-petal runtime through the facade.
 
 use freefall::core::glam::Vec3;
 use freefall::core::runtime::{

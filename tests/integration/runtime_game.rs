@@ -1,4 +1,4 @@
-//! The game-facing runtime (issue 11) through the facade: time semantics, per-petal control,
+//! The game-facing runtime through the facade: time semantics, per-petal control,
 //! queries, reconfiguration and snapshots.
 
 use freefall::core::bytemuck;

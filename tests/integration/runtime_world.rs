@@ -1,4 +1,4 @@
-//! The world around the petals (issue 12): landing on a heightfield, resting on and sliding
+//! The world around the petals: landing on a heightfield, resting on and sliding
 //! off colliders, never inside one, pick-up by strong wind, and each fluid's own wind.
 
 use std::collections::HashMap;
@@ -416,10 +416,10 @@ fn a_water_kind_is_carried_by_the_current_not_by_the_air() {
     }
 }
 
-/// Issue 30: a resting petal's whole sheet lies above what it rests on, for every mesh the
-/// library provides, drawn at the runtime's pose with no renderer lift: on hills and on a
-/// table top. (The mesh was centred on its mean height, so a resting petal's middle sank
-/// 0.0225 lengths into the surface and a close-up showed it as a hollow ring.)
+/// A resting petal's whole sheet lies above what it rests on, for every mesh the library
+/// provides, drawn at the runtime's pose with no renderer lift: on hills and on a table top.
+/// (A mesh centred on its mean height sinks a resting petal's middle 0.0225 lengths into the
+/// surface, and a close-up shows it as a hollow ring.)
 #[test]
 fn resting_petals_lie_wholly_above_the_hills_and_the_table_top() {
     use freefall::core::runtime::{MeshOutline, PetalMesh};
@@ -484,9 +484,9 @@ fn resting_petals_lie_wholly_above_the_hills_and_the_table_top() {
     );
 }
 
-/// Issue 30: petals thrown at a thin slab stop on it at any speed. Before the sub-step's
-/// motion was swept against the colliders, 58 of 500 went through a 4 cm table top at 3 m/s,
-/// 397 at 10 m/s and all 500 at 30 m/s (only the end of each sub-step was tested).
+/// Petals thrown at a thin slab stop on it at any speed. Testing only the end of each
+/// sub-step lets 58 of 500 through a 4 cm table top at 3 m/s, 397 at 10 m/s and all 500 at
+/// 30 m/s, so the sub-step's motion is swept against the colliders.
 #[test]
 fn no_speed_carries_a_petal_through_a_thin_slab() {
     // A 1 cm slab, 3 × 3 m, its top at 1 m.
@@ -522,10 +522,10 @@ fn no_speed_carries_a_petal_through_a_thin_slab() {
     }
 }
 
-/// Issue 30: the log-law wind is measured from the ground the petals lie on, so a gust
-/// lifts petals in a dip as it lifts them on a rise. Before, the profile used world height:
-/// petals resting below y = 0 felt no wind at all (0 of 42, 0 of 64, 0 of 670 lifted in a
-/// 7 m/s gust over hills) while those on hilltops did.
+/// The log-law wind is measured from the ground the petals lie on, so a gust lifts petals
+/// in a dip as it lifts them on a rise. A profile in world height would leave petals resting
+/// below y = 0 without wind (0 of 42, 0 of 64, 0 of 670 lifted in a 7 m/s gust over hills)
+/// while those on hilltops are lifted.
 #[test]
 fn a_gust_lifts_petals_in_a_dip_as_on_a_rise() {
     use freefall::core::wind::{FieldLayout, WindField, WindFieldConfig};

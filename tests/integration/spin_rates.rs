@@ -9,8 +9,8 @@
 //! - Fluttering swings at the period of the APW model's own fluttering at the body's I*
 //!   (`APW_FLUTTER`, converted like the tumbling period).
 //!
-//! `spin_rate_report` (ignored; `--ignored --nocapture`) prints the per-preset table quoted in
-//! `docs/physics-corrections.md`.
+//! `spin_rate_report` (ignored; `--ignored --nocapture`) prints each preset's turning rates per
+//! motion, the numbers behind `docs/physics.md#mahadevan` and `docs/physics.md#steady-descent`.
 
 use std::f64::consts::{SQRT_2, TAU};
 

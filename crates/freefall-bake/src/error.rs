@@ -89,7 +89,7 @@ mod tests {
 
     #[test]
     fn rejected_values_print_as_short_as_they_read_back() {
-        // Issue 29 item 12: `--fps 1e30` printed 1000000015047466200000000000000.
+        // A rejected f32 prints as it was typed (`1e30`), not as its 31-digit expansion.
         let e = |value: f64| {
             BakeError::InvalidParameter {
                 name: "fps",

@@ -745,7 +745,7 @@ mod tests {
     #[test]
     fn a_storm_over_the_sample_bound_is_refused_before_recording() {
         let petal = Preset::by_name("petal").unwrap();
-        // Issue 29 item 2: 33 333 s at 30 fps of 200 petals (2·10⁸ samples, 9 GiB).
+        // 33 333 s at 30 fps of 200 petals is 2·10⁸ samples (9 GiB): refused before recording.
         let started = std::time::Instant::now();
         let spec = StormSpec::new(petal.clone(), 200, 33_333.0, 30.0);
         let err = Bake::storm(&synth(), &spec, |_, _| {}).unwrap_err();
@@ -782,7 +782,7 @@ mod tests {
     #[test]
     fn falls_over_the_sample_bound_are_refused_after_the_first_fall() {
         let paper = Preset::by_name("paper").unwrap();
-        // Issue 29 item 3: u32::MAX falls allocated 103 GB; 2³² said "at least 1".
+        // u32::MAX falls would need 103 GB, and 2³² must not wrap to a small count.
         for count in [u32::MAX as usize, 1 << 32] {
             let err = Bake::falls(&synth(), &FallsSpec::new(paper.clone(), count), |_, _| {})
                 .unwrap_err();
@@ -815,7 +815,7 @@ mod tests {
 
     #[test]
     fn a_nan_appearance_is_refused() {
-        // Issue 29 item 10: NaN aspect and tint were recorded and written as `null`.
+        // A NaN aspect or tint would be recorded and written to JSON as `null`.
         let motions = MotionLibrary::demo(2, 1);
         let area = EmitterArea::Disk {
             center: Vec3::new(0.0, 3.0, 0.0),
@@ -850,7 +850,7 @@ mod tests {
 
     #[test]
     fn an_empty_storm_is_a_csv_header() {
-        // Issue 29 item 20: a storm with no visible petal wrote a 0-byte CSV.
+        // A storm with no visible petal is still a CSV a reader can parse: its header.
         let area = EmitterArea::Disk {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,

@@ -99,7 +99,8 @@ impl Bake {
     /// Writes the samples as CSV (see the module docs for the columns).
     pub fn write_csv(&self, out: impl Write) -> Result<(), BakeError> {
         // The header is written whatever follows, so a storm in which no petal was ever
-        // visible is a header line, not an empty file (issue 29 item 20).
+        // visible is a header line, not an empty file that a CSV reader cannot tell apart
+        // from a missing one.
         let mut w = csv::WriterBuilder::new()
             .has_headers(false)
             .from_writer(out);

@@ -89,7 +89,7 @@ pub struct Args {
 
 /// An f32 flag: a number that an f32 holds. A finite number beyond f32's range (`--storm
 /// 1e308`) is refused by name here, rather than becoming infinity and an error that says
-/// "got inf" (issue 29 item 13); NaN and infinity are passed on for the checks to refuse.
+/// "got inf"; NaN and infinity are passed on for the checks to refuse.
 fn f32_value(s: &str) -> Result<f32, String> {
     let v: f64 = s
         .trim()
@@ -157,8 +157,9 @@ pub fn run(args: Args) -> CliResult {
     if args.out.is_dir() {
         return Err(format!("--out {} is a folder, not a file", args.out.display()).into());
     }
-    // Check where the files go before the work (issue 29 items 4 and 19): a FIFO, a device
-    // or a .gltf whose buffer would be itself is refused before anything is synthesized.
+    // Check where the files go before the work, so a bad destination costs nothing: a FIFO,
+    // a device or a .gltf whose buffer would be itself is refused before anything is
+    // synthesized.
     let bin = (format == Format::Gltf).then(|| args.out.with_extension("bin"));
     atomic_write::check_regular_destination(&args.out)?;
     if let Some(bin) = &bin {

@@ -190,7 +190,7 @@ fn inspect(file: PathBuf, json: bool) -> CliResult {
 }
 
 fn verify(file: PathBuf) -> CliResult {
-    // Read, not mapped (issue 29 item 18): a file another program truncates while it is
+    // Read, not mapped: a file another program truncates while it is
     // checked is an error, not a SIGBUS.
     let db = Database::read(&file)?;
     crate::output::with_stdout(|out| {

@@ -88,7 +88,7 @@ fn one_line(e: &clap::Error) -> String {
 
 /// On SIGINT, SIGTERM and SIGHUP: remove the temporary files of the writes in progress
 /// (a `db build` or `bake` output), then exit with status 130. Without it the signal's
-/// default action left a `.NAME.XXXXXX.tmp` of up to tens of MB behind (issue 29 item 8).
+/// default action would leave a `.NAME.XXXXXX.tmp` of up to tens of MB behind.
 fn handle_termination() {
     // An error here (a handler already set) leaves the default action: nothing to report.
     let _ = ctrlc::set_handler(|| {

@@ -132,8 +132,8 @@ fn run_series(args: &Args, roughness: f64) -> CliResult {
 }
 
 fn run_field(args: &Args, roughness: f64) -> CliResult {
-    // Where the image goes is checked before the field is synthesized (issue 29 item 19:
-    // `--png /dev/full` was refused only after all the work).
+    // Where the image goes is checked before the field is synthesized, so that
+    // `--png /dev/full` is refused before the work, not after it.
     if let Some(path) = &args.png {
         freefall_db::atomic_write::check_regular_destination(path)?;
     }

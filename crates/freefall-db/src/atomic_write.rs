@@ -291,7 +291,7 @@ impl<'a> Destination<'a> {
         }
         let mut tmp = Temporary::create(|| builder.tempfile_in(self.dir))
             .map_err(self.io_err("cannot create a temporary file beside it"))?;
-        // A replaced file keeps its permissions (issue 29 item 15: `chmod 600` was lost).
+        // A replaced file keeps its permissions: a `chmod 600` file must not become 644.
         if let Ok(meta) = std::fs::metadata(self.path) {
             if meta.is_file() {
                 tmp.as_file()
@@ -601,7 +601,7 @@ mod tests {
 
     #[test]
     fn a_pair_of_one_file_is_refused_before_writing() {
-        // Issue 29 item 4b: `--format gltf --out same.bin` wrote the JSON over its buffer.
+        // `--format gltf --out same.bin` would write the JSON over its own buffer.
         let d = dir("pairsame");
         std::fs::write(d.join("same.bin"), b"old").unwrap();
         std::fs::create_dir(d.join("sub")).unwrap();
@@ -625,8 +625,8 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn a_pair_with_a_fifo_or_device_is_refused_before_the_other_is_touched() {
-        // Issue 29 item 4a: a FIFO `q.gltf` failed only after `q.bin` had been replaced, and
-        // `/dev/full` as the `.gltf` created `/dev/full.bin`.
+        // A FIFO `q.gltf` must fail before `q.bin` is replaced, and `/dev/full` as the
+        // `.gltf` must not create `/dev/full.bin`.
         let d = dir("pairfifo");
         std::fs::write(d.join("q.bin"), b"DATA").unwrap();
         let made = std::process::Command::new("mkfifo")
@@ -657,8 +657,8 @@ mod tests {
 
     #[test]
     fn concurrent_writers_of_one_pair_leave_a_matching_pair() {
-        // Issue 29 item 4c: six concurrent bakes to one `g.gltf` once left a `.gltf` whose
-        // byteLength did not match its `.bin`.
+        // Concurrent bakes to one `g.gltf` must leave a `.gltf` whose byteLength matches
+        // its `.bin`.
         let d = dir("pairrace");
         for round in 0..15 {
             std::thread::scope(|s| {
@@ -680,7 +680,7 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn a_replaced_file_keeps_its_mode() {
-        // Issue 29 item 15: `chmod 600 exist.csv` was lost (the new file was 644).
+        // `chmod 600 exist.csv` must survive the replacement (not become 644).
         use std::os::unix::fs::PermissionsExt;
         let d = dir("keepmode");
         let p = d.join("exist.csv");

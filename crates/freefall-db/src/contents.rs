@@ -17,7 +17,7 @@ pub const MAX_FRAMES_PER_UNIT_TIME: f32 = 1000.0;
 /// Largest coordinate a stored position, feature vector or centroid may have, normalised
 /// units (horizontal amplitudes). The builder's largest is 200π ≈ 628 (a steady descent
 /// segment); beyond 10⁴ a file describes no motion the builder makes, and synthesized falls
-/// from it would leave any scene (issue 29: a frame at 3·10³⁸ reached 1.2·10²⁹ m).
+/// from it would leave any scene (a frame at 3·10³⁸ sends a fall 1.2·10²⁹ m away).
 pub const MAX_SEGMENT_COORDINATE: f32 = 1.0e4;
 
 /// Largest speed between consecutive frames of a segment, normalised units per normalised
@@ -67,7 +67,7 @@ pub(crate) fn check_index(header: &Header, frame_count: usize) -> Result<(), DbE
             )));
         }
         // Printed by `db inspect` and by programs of their own: no terminal escapes,
-        // carriage returns or line breaks that could forge a line (issue 29 item 11).
+        // carriage returns or line breaks that could forge a line.
         if text.chars().any(char::is_control) {
             return Err(invalid(format!(
                 "the {name} string holds control characters: {}",

@@ -209,7 +209,7 @@ mod tests {
         }
     }
 
-    /// Issue 17 item 5: empty clusters are re-seeded in order onto the worst-served points,
+    /// Empty clusters are re-seeded in order onto the worst-served points,
     /// each seeding counting for the next (two empties never land on one point while
     /// another point is farther).
     #[test]

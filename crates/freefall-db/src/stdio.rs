@@ -1,5 +1,5 @@
 //! Standard output and error of the project's two binaries, `freefall` and
-//! `freefall-viewer` (issue 29): every write error is reported, none is a panic, and a closed
+//! `freefall-viewer`: every write error is reported, none is a panic, and a closed
 //! standard output is an error rather than a silent success. Here, in the crate that does
 //! the project's file I/O (beside [`crate::atomic_write`]), so both binaries share one copy;
 //! std only.

@@ -1,4 +1,4 @@
-//! Issue 17 item 6: the largest accepted build must fit in memory. Measured in a process of
+//! The largest accepted build must fit in memory. Measured in a process of
 //! its own (this file is its own test binary), from the peak resident set the kernel
 //! reports, and extrapolated linearly to `MAX_SEGMENTS`.
 

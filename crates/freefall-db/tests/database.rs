@@ -384,7 +384,7 @@ fn bad_build_parameters_are_errors() {
         ..BuildParams::default()
     };
     assert!(build(&p).is_err());
-    // Issue 17 item 5: k is bounded (re-seeding near k = n used to take O(k²n)).
+    // k is bounded (re-seeding near k = n would take O(k²n)).
     let p = BuildParams {
         clusters: freefall_db::MAX_CLUSTERS + 1,
         ..BuildParams::default()
@@ -395,7 +395,7 @@ fn bad_build_parameters_are_errors() {
     ));
 }
 
-/// Issue 17 item 13: values that decode and carry a correct checksum but are not what a
+/// Values that decode and carry a correct checksum but are not what a
 /// builder writes are refused, each with its reason.
 #[test]
 fn resealed_nonsense_values_are_refused_with_their_reason() {
@@ -445,7 +445,7 @@ fn resealed_nonsense_values_are_refused_with_their_reason() {
     }
 }
 
-/// Issue 17 item 13: a non-zero reserved field of a frame is refused when verifying.
+/// A non-zero reserved field of a frame is refused when verifying.
 #[test]
 fn a_nonzero_reserved_field_is_refused() {
     let mut b = small_bytes();
@@ -460,7 +460,7 @@ fn a_nonzero_reserved_field_is_refused() {
     );
 }
 
-/// Issue 17 item 13: a segment that does not start at the origin is refused when verifying.
+/// A segment that does not start at the origin is refused when verifying.
 #[test]
 fn a_segment_off_the_origin_is_refused() {
     let db = Database::from_bytes(&small_bytes()).unwrap();
@@ -472,7 +472,7 @@ fn a_segment_off_the_origin_is_refused() {
     assert!(e.to_string().contains("origin"), "{e}");
 }
 
-/// Issue 17 item 1: writing replaces the file through a new inode, so a database that is
+/// Writing replaces the file through a new inode, so a database that is
 /// open (memory-mapped) keeps reading its old contents intact.
 #[test]
 fn a_mapped_database_survives_its_path_being_replaced() {
@@ -502,7 +502,7 @@ fn the_written_file_equals_the_encoding() {
     assert_eq!(std::fs::read(&path).unwrap(), db.to_bytes().unwrap());
 }
 
-/// Issue 29 item 6: a checksum-fixed database with implausible magnitudes verified "ok".
+/// A checksum-fixed database with implausible magnitudes must not verify "ok".
 #[test]
 fn implausible_magnitudes_and_discontinuities_are_refused() {
     let db = Database::from_bytes(&small_bytes()).unwrap();
@@ -547,7 +547,7 @@ fn implausible_magnitudes_and_discontinuities_are_refused() {
     assert!(Database::from_bytes(&Database::builtin().to_bytes().unwrap()).is_ok());
 }
 
-/// Issue 29 item 6: non-zero padding between the header and the frames verified "ok".
+/// Non-zero padding between the header and the frames must not verify "ok".
 #[test]
 fn nonzero_padding_is_refused() {
     let mut b = small_bytes();
@@ -561,8 +561,8 @@ fn nonzero_padding_is_refused() {
     assert!(e.to_string().contains("padding"), "{e}");
 }
 
-/// Issue 29 item 11: escape sequences in the writer or orientation string reached the
-/// terminal through `db inspect`, and a 1 MB writer string verified.
+/// Escape sequences in the writer or orientation string must not reach the terminal through
+/// `db inspect`, and a 1 MB writer string must not verify.
 #[test]
 fn control_characters_and_huge_metadata_strings_are_refused() {
     let b = small_bytes();
@@ -591,7 +591,7 @@ fn control_characters_and_huge_metadata_strings_are_refused() {
     }
 }
 
-/// Issue 29 item 18: `Database::read` holds the file in memory instead of mapping it.
+/// `Database::read` holds the file in memory instead of mapping it.
 #[test]
 fn read_validates_like_open_without_a_map() {
     let path = tmp("read.ffdb");

@@ -173,7 +173,7 @@ fn bad_arguments_are_one_line_errors() {
             ],
             "petals",
         ),
-        // Issue 29 items 12 and 13: long digit strings of f32s, "got inf" for 1e308.
+        // Rejected values print as typed (no long digit strings of f32s, no "got inf" for 1e308).
         (
             vec!["--preset", "coin", "--fps", "1e30", "--out", o],
             "got 1e30",
@@ -210,7 +210,7 @@ fn bake_limited(limit_kib: u64, args: &[&str]) -> Output {
 
 #[test]
 fn huge_bakes_are_refused_up_front_naming_their_size() {
-    // Issue 29 items 2 and 3: each of these aborted (SIGABRT, rc 134) allocating gigabytes.
+    // Each of these would abort (SIGABRT, rc 134) allocating gigabytes if it were accepted.
     let dir = tempdir();
     let glb = dir.path().join("big.glb");
     let csv = dir.path().join("x.csv");
@@ -262,7 +262,7 @@ fn huge_bakes_are_refused_up_front_naming_their_size() {
 #[test]
 fn a_gltf_pair_is_checked_before_anything_is_written() {
     let dir = tempdir();
-    // Issue 29 item 4a: a FIFO .gltf failed only after its .bin had been replaced.
+    // A FIFO .gltf must be refused before its .bin is replaced.
     let q = dir.path().join("q.gltf");
     std::fs::write(dir.path().join("q.bin"), b"DATA\n").unwrap();
     assert!(std::process::Command::new("mkfifo")
@@ -334,8 +334,8 @@ fn a_gltf_pair_is_checked_before_anything_is_written() {
 
 #[test]
 fn concurrent_bakes_of_one_gltf_leave_a_matching_pair() {
-    // Issue 29 item 4c: six concurrent bakes to one g.gltf once left a byteLength that did
-    // not match the .bin beside it.
+    // Concurrent bakes to one g.gltf must leave a .gltf whose byteLength matches the .bin
+    // beside it.
     let dir = tempdir();
     let gltf = dir.path().join("g.gltf");
     for round in 0..3 {

@@ -165,7 +165,7 @@ fn has_digit_run(text: &str) -> bool {
     false
 }
 
-/// Issue 17 items 10 and 15: overflowing numbers are an error, not inf / NaN / `null` with a
+/// Overflowing numbers are an error, not inf / NaN / `null` with a
 /// regime, and the message prints 1e308 readably.
 #[test]
 fn overflow_is_an_error_with_a_readable_message() {
@@ -203,7 +203,7 @@ fn overflow_is_an_error_with_a_readable_message() {
     assert!(err.contains("1e308") && !has_digit_run(&err), "{err}");
 }
 
-/// Issue 17 item 8: a text report to a full disk is an error, not a panic.
+/// A text report to a full disk is an error, not a panic.
 #[cfg(unix)]
 #[test]
 fn text_output_to_a_full_disk_is_an_error() {
@@ -218,8 +218,8 @@ fn text_output_to_a_full_disk_is_an_error() {
     assert!(err.contains("cannot write to standard output"), "{err}");
 }
 
-/// Issue 29 item 12: extreme but valid numbers print short (a 1e-308 m thickness printed as
-/// 310 digits, a 1e300 kg/m³ body's speed as 150).
+/// Extreme but valid numbers print short (a 1e-308 m thickness is not 310 digits, a 1e300
+/// kg/m³ body's speed not 150).
 #[test]
 fn extreme_bodies_print_every_number_short() {
     for (thickness, density) in [("1e-308", "2700"), ("0.0001", "1e300")] {

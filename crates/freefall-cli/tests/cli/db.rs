@@ -179,7 +179,7 @@ fn fresh_dir(name: &str) -> std::path::PathBuf {
     d
 }
 
-/// Issue 17 item 1: two builds to one `--out` both succeed, the file is one complete build
+/// Two builds to one `--out` both succeed, the file is one complete build
 /// (byte-identical to a build of that seed alone), and readers verifying the path while it
 /// is replaced never crash (SIGBUS) or see a damaged file.
 #[test]
@@ -257,7 +257,7 @@ fn concurrent_builds_to_one_path_never_mix_and_readers_never_crash() {
     }
 }
 
-/// Issue 17 item 2: an old-style temporary path planted as a symlink is never followed, and
+/// An old-style temporary path planted as a symlink is never followed, and
 /// special files are refused as destinations.
 #[cfg(unix)]
 #[test]
@@ -282,8 +282,8 @@ fn planted_temporaries_and_special_destinations_are_safe() {
     }
 }
 
-/// Issue 17 item 3: a directory as `--out` fails with a message that says writing, and
-/// leaves nothing behind (it used to leave a complete `<dir>.tmp`).
+/// A directory as `--out` fails with a message that says writing, and leaves nothing behind
+/// (no complete `<dir>.tmp` beside it).
 #[test]
 fn a_failed_write_leaves_no_temporary_file() {
     let dir = fresh_dir("outdir");
@@ -301,7 +301,7 @@ fn a_failed_write_leaves_no_temporary_file() {
     assert_eq!(strays(&target, &[]), Vec::<String>::new());
 }
 
-/// Issue 17 item 3: builds killed at any moment never damage the destination: it stays the
+/// Builds killed at any moment never damage the destination: it stays the
 /// complete old file or becomes the complete new one. (A build killed during the short
 /// write itself can leave its uniquely named hidden temporary file, which nothing reuses.)
 #[test]
@@ -363,8 +363,7 @@ fn within(
     child.wait_with_output().unwrap()
 }
 
-/// Issue 17 item 14: a FIFO given as the database is refused at once (it used to block
-/// forever).
+/// A FIFO given as the database is refused at once (reading it would block forever).
 #[cfg(unix)]
 #[test]
 fn a_fifo_is_refused_without_blocking() {
@@ -383,8 +382,8 @@ fn a_fifo_is_refused_without_blocking() {
     }
 }
 
-/// Issue 17 item 14: a huge sparse file with a plausible preamble is refused by the cheap
-/// checks before any checksum is computed (it used to be checksummed for a minute).
+/// A huge sparse file with a plausible preamble is refused by the cheap checks before any
+/// checksum is computed (checksumming it would take a minute).
 #[test]
 fn a_huge_sparse_file_is_refused_before_its_checksum() {
     let dir = fresh_dir("sparse");
@@ -409,7 +408,7 @@ fn a_huge_sparse_file_is_refused_before_its_checksum() {
     let _ = std::fs::remove_file(&path);
 }
 
-/// Issue 17 item 8: output errors are errors, a broken pipe ends quietly, a closed stdout
+/// Output errors are errors, a broken pipe ends quietly, a closed stdout
 /// is reported.
 #[cfg(unix)]
 #[test]
@@ -467,7 +466,7 @@ fn stdout_failures_are_reported_and_a_broken_pipe_is_quiet() {
     );
 }
 
-/// Issue 17 item 5: the cluster count is bounded (k near the segment count took O(k²n)).
+/// The cluster count is bounded (k near the segment count would take O(k²n)).
 #[test]
 fn an_absurd_cluster_count_is_refused() {
     let o = freefall()
@@ -488,7 +487,7 @@ fn an_absurd_cluster_count_is_refused() {
     assert!(err.contains("cluster count 20000 is out of range"), "{err}");
 }
 
-/// Issue 17 item 13: `db verify` refuses a file whose values were edited and resealed.
+/// `db verify` refuses a file whose values were edited and resealed.
 #[test]
 fn verify_refuses_resealed_nonsense() {
     let path = tmp("nonsense.ffdb");
@@ -509,7 +508,7 @@ fn verify_refuses_resealed_nonsense() {
     assert!(err.contains("frames per unit time 1e30"), "{err}");
 }
 
-/// Issue 29 item 19, `db build`: the destination is checked before the build.
+/// `db build`: the destination is checked before the build.
 #[test]
 fn db_build_to_a_device_is_refused_before_building() {
     let started = std::time::Instant::now();

@@ -179,7 +179,7 @@ fn help_documents_columns_and_units() {
     }
 }
 
-/// Issue 17 item 12: negative values, `-inf` included, reach the value checks instead of
+/// Negative values, `-inf` included, reach the value checks instead of
 /// being read as unknown flags.
 #[test]
 fn negative_values_reach_the_checks() {

@@ -1,5 +1,5 @@
-//! SIGINT, SIGTERM and SIGHUP during a write remove its temporary file (issue 29 item 8: a
-//! `.k.ffdb.XXXX.tmp` of 0.5–39 MB stayed behind).
+//! SIGINT, SIGTERM and SIGHUP during a write remove its temporary file (a
+//! `.k.ffdb.XXXX.tmp` of 0.5–39 MB would otherwise stay behind).
 
 use std::path::Path;
 use std::process::{Command, Stdio};

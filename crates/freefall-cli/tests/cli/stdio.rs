@@ -1,4 +1,4 @@
-//! Standard output and error that cannot be written (issue 29 items 14 and 17): a full
+//! Standard output and error that cannot be written: a full
 //! disk, a closed descriptor, a broken pipe give a non-zero exit, never a panic (101) or a
 //! silent success.
 
@@ -73,9 +73,9 @@ fn argument_errors_are_one_line() {
     }
 }
 
-/// Issue 29 item 13: errors name the real cause. A 10³⁹ m/s wind was reported as a bad
-/// `--spacing`, a 10³⁰⁸ s duration as exactly 18446744073709551615 steps, and 10 000 samples
-/// per second over a 400 m fall as "at most 10000, got 10000.0".
+/// Errors name the real cause: a 10³⁹ m/s wind is not a bad `--spacing`, a 10³⁰⁸ s duration
+/// not exactly 18446744073709551615 steps, and 10 000 samples per second over a 400 m fall
+/// not "at most 10000, got 10000.0".
 #[test]
 fn errors_name_the_real_cause() {
     let cases: [(&str, &[&str], &[&str]); 3] = [

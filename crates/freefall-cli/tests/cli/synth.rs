@@ -80,8 +80,8 @@ fn bad_input_is_one_line_and_non_zero() {
     }
 }
 
-/// Issue 17 item 4: the frame rate is bounded (1e9 aborted on a 150 GB allocation, 3e38
-/// wrapped the frame count), and the times of an accepted rate strictly increase.
+/// The frame rate is bounded (1e9 would abort on a 150 GB allocation, 3e38 wrap the frame
+/// count), and the times of an accepted rate strictly increase.
 #[test]
 fn the_frame_rate_is_bounded_and_time_increases() {
     for fps in ["1e9", "3e38", "1e7", "20000"] {

@@ -274,7 +274,7 @@ fn check_error(args: &[&str]) {
     assert!(out.stdout.is_empty());
 }
 
-/// Issue 17 item 9: a field that overflows (an extreme spacing) is an error, not rows of
+/// A field that overflows (an extreme spacing) is an error, not rows of
 /// NaN with exit 0.
 #[test]
 fn an_overflowing_field_is_an_error() {
@@ -291,7 +291,7 @@ fn an_overflowing_field_is_an_error() {
     }
 }
 
-/// Issue 17 item 7: the JSON document is streamed and still one valid document whose rows
+/// The JSON document is streamed and still one valid document whose rows
 /// equal the CSV rows.
 #[test]
 fn streamed_json_equals_the_csv() {
@@ -313,7 +313,7 @@ fn streamed_json_equals_the_csv() {
     assert_eq!(doc["size"], 16);
 }
 
-/// Issue 17: `--png` goes through the atomic writer: a directory is refused, nothing is
+/// `--png` goes through the atomic writer: a directory is refused, nothing is
 /// left behind.
 #[test]
 fn png_to_a_directory_is_refused() {
@@ -334,8 +334,8 @@ fn png_to_a_directory_is_refused() {
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
 }
 
-/// Issue 29 item 19: `--dims 3 --size 200 --png /dev/full` synthesized the whole volume
-/// before finding out it could not write there.
+/// `--dims 3 --size 200 --png /dev/full` is refused before the whole volume is synthesized,
+/// not after.
 #[test]
 fn png_to_a_device_is_refused_before_the_field_is_made() {
     let started = std::time::Instant::now();

@@ -636,10 +636,9 @@ mod tests {
         assert_eq!(e.state_at(f64::INFINITY), GustState::Calm);
     }
 
-    /// Issue 29: spells of 1e-9 s took 361 s for one `level`, a 1e12 s ramp never returned
-    /// and 1e-30 s spells hung the viewer (the block range spanned all of i64). They are
-    /// refused now, and at the accepted extremes every time visits a bounded number of
-    /// blocks.
+    /// Spells of 1e-9 s would take 361 s for one `level`, a 1e12 s ramp would never return
+    /// and 1e-30 s spells would span all of i64 in blocks, so they are refused; at the
+    /// accepted extremes every time visits a bounded number of blocks.
     #[test]
     fn configs_that_force_unbounded_spells_are_refused() {
         let ok = GustConfig::default();

@@ -234,8 +234,8 @@ mod tests {
 
     #[test]
     fn colliders_beyond_the_world_extent_are_refused() {
-        // Issue 29 item 7: a capsule from -3e38 x to 3e38 x validated, then every contact
-        // with it was NaN (b - a overflows to infinity).
+        // A capsule from -3e38 x to 3e38 x would make every contact with it NaN (b - a
+        // overflows to infinity).
         let x = Vec3::X;
         for c in [
             Collider::Capsule {

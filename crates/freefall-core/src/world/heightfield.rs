@@ -225,7 +225,7 @@ mod tests {
 
     #[test]
     fn heights_and_grids_beyond_the_world_extent_are_refused() {
-        // Issue 29 item 7: heights of ±3e38 validated, then height() and normal() were NaN.
+        // Heights of ±3e38 would make height() and normal() NaN.
         let h = [3e38, -3e38, 3e38, -3e38];
         assert!(matches!(
             Heightfield::new(Vec2::ZERO, 1.0, 2, 2, &h),
