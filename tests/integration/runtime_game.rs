@@ -66,7 +66,7 @@ fn zero_dt_is_a_pause_and_bad_dts_are_errors() {
 
 #[test]
 fn fixed_stepping_does_not_depend_on_how_frames_slice_time() {
-    // The measurement: 600 frames of 1/60 s against 300 of 1/30 s.
+    // A game at 60 fps and one at 30 fps: 600 frames of 1/60 s against 300 of 1/30 s.
     let run = |stepping, max_substep, frames: usize, dt: f32| {
         let mut cfg = config(4);
         cfg.stepping = stepping;
