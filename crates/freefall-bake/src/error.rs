@@ -63,8 +63,7 @@ mod tests {
 
     #[test]
     fn rejected_values_print_as_short_as_they_read_back() {
-        // `--fps 1e30` once printed as 1000000015047466200000000000000: the value is kept
-        // as the f32 the caller gave, not its f64 widening.
+        // A rejected f32 prints as it was typed (`1e30`), not as its 31-digit expansion.
         let e = |value: &dyn std::fmt::Debug| {
             BakeError::from(InvalidParameter::new("fps", value, "in (0, 1000]")).to_string()
         };
