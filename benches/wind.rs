@@ -7,7 +7,7 @@
 //! - `wind_2d/random_spectra/N`: the random-phase half spectra alone (the part of
 //!   `generate` before the FFTs);
 //! - `wind_3d/{generate,random_spectra,bare_fft}/N`: the same for N³ volumes, N = 50, 70, 100, 150;
-//! - `wind_sample`: per-point cost (`Throughput::Elements`) of `sample_batch` on a plane and a
+//! - `wind_sample`: per-point cost (`Throughput::Elements`) of `sample_precise` (one point at a time, f64) on a plane and a
 //!   volume, and of `WindCoupling::advance_batch` (sample + Fig. 5.4 step + eq. 5.11 tilt).
 //! - `wind_directable`: per-point cost of the runtime's `WindSource::sample` (the f32 fast path)
 //!   at 100k points in batches of 256, on a 256² plane alone and composed: gust envelope over
@@ -137,13 +137,13 @@ fn bench_sampling(c: &mut Criterion) {
     }
     let mut velocities = vec![Vec3::ZERO; points];
     for (name, field) in [("plane_256", &plane), ("volume_64", &volume)] {
-        group.bench_function(BenchmarkId::new("sample_batch", name), |b| {
+        group.bench_function(BenchmarkId::new("sample_precise", name), |b| {
             let mut t = 0.0;
             b.iter(|| {
                 t += 1.0 / 60.0;
-                field
-                    .sample_batch(black_box(&positions), t, &mut velocities)
-                    .expect("finite");
+                for (p, v) in black_box(&positions).iter().zip(&mut velocities) {
+                    *v = field.sample_precise(*p, t).expect("finite").velocity;
+                }
                 black_box(&velocities);
             })
         });

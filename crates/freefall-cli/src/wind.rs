@@ -250,7 +250,7 @@ fn write_png(field: &WindField, height: f64, path: &std::path::Path) -> CliResul
     for j in 0..n {
         for i in 0..n {
             let p = e_u * (i as f32 * dx) + e_v * (j as f32 * dx) + Vec3::Y * height as f32;
-            let v = field.sample(p, 0.0)?.velocity.length();
+            let v = field.sample_precise(p, 0.0)?.velocity.length();
             let c = image::Rgb(fig_5_2_colour(v, mean));
             for y in 0..scale {
                 for x in 0..scale {

@@ -168,7 +168,7 @@ impl WindField {
     /// use freefall_core::glam::Vec3;
     /// use freefall_core::wind::{WindFieldConfig, WindField};
     /// let field = WindField::generate(&WindFieldConfig { size: 64, ..WindFieldConfig::default() })?;
-    /// let here = field.sample(Vec3::new(3.0, 1.5, -2.0), 0.5)?;
+    /// let here = field.sample_precise(Vec3::new(3.0, 1.5, -2.0), 0.5)?;
     /// assert!(here.velocity.x > 0.0 || here.gust.length() > 0.0);
     /// # Ok::<(), freefall_core::wind::WindError>(())
     /// ```
@@ -325,10 +325,15 @@ impl WindField {
         [self.profile.mean_speed(h) + f[0], f[1], f[2]]
     }
 
-    /// The wind at world position `p` (metres, y up) and time `t` (seconds).
+    /// The wind at world position `p` (metres, y up) and time `t` (seconds), evaluated in
+    /// f64: the reference the per-frame f32 sampler ([`WindSource::sample`], which the
+    /// runtime calls for a batch of petals) is tested against. These are the field's two
+    /// samplers, one per precision.
     ///
-    /// Errors if `p` or `t` is not finite.
-    pub fn sample(&self, p: Vec3, t: f64) -> Result<WindSample, WindError> {
+    /// # Errors
+    /// [`WindError::NonFinite`] for a time and [`WindError::NonFinitePosition`] for a
+    /// position that is not finite.
+    pub fn sample_precise(&self, p: Vec3, t: f64) -> Result<WindSample, WindError> {
         finite("time", t)?;
         if !p.is_finite() {
             return Err(WindError::NonFinitePosition { index: 0 });
@@ -336,33 +341,7 @@ impl WindField {
         Ok(self.sample_unchecked(p, t))
     }
 
-    /// The wind velocity at each of `positions` at time `t`, written to `velocities`.
-    ///
-    /// Allocation-free; errors (before writing anything) on a length mismatch, a non-finite
-    /// time or a non-finite position. For many points, callers may split the slices into
-    /// chunks across threads: the field is `Sync`.
-    pub fn sample_batch(
-        &self,
-        positions: &[Vec3],
-        t: f64,
-        velocities: &mut [Vec3],
-    ) -> Result<(), WindError> {
-        finite("time", t)?;
-        if velocities.len() != positions.len() {
-            return Err(WindError::LengthMismatch {
-                name: "velocities",
-                expected: positions.len(),
-                found: velocities.len(),
-            });
-        }
-        check_positions(positions)?;
-        for (p, out) in positions.iter().zip(velocities.iter_mut()) {
-            *out = self.sample_unchecked(*p, t).velocity;
-        }
-        Ok(())
-    }
-
-    /// [`Self::sample`] without the finiteness checks (callers check).
+    /// [`Self::sample_precise`] without the finiteness checks (callers check).
     #[inline]
     pub(crate) fn sample_unchecked(&self, p: Vec3, t: f64) -> WindSample {
         let h = p.y as f64;
@@ -680,7 +659,7 @@ mod tests {
             for i in 0..n {
                 for j in 0..n {
                     let p = Vec3::new(i as f32, h, -(j as f32));
-                    sum += f.sample(p, 0.0).unwrap().velocity;
+                    sum += f.sample_precise(p, 0.0).unwrap().velocity;
                 }
             }
             let mean = sum / (n * n) as f32;
@@ -738,7 +717,7 @@ mod tests {
         for j in 0..n {
             let p = Vec3::new(0.0, 2.0, -(j as f32));
             let u: Vec<f32> = (0..n)
-                .map(|i| field.sample(p, i as f64 * dt).unwrap().gust.x)
+                .map(|i| field.sample_precise(p, i as f64 * dt).unwrap().gust.x)
                 .collect();
             assert!(
                 u.iter().any(|&x| x != u[0]),
@@ -769,14 +748,14 @@ mod tests {
             let t = 1.7;
             let shift = 4.0 * t as f32;
             for q in [Vec3::new(1.3, h, 2.2), Vec3::new(-5.0, h, 9.1)] {
-                let later = f.sample(q + e_u * shift, t).unwrap();
-                let now = f.sample(q, 0.0).unwrap();
+                let later = f.sample_precise(q + e_u * shift, t).unwrap();
+                let now = f.sample_precise(q, 0.0).unwrap();
                 assert!(
                     (later.velocity - now.velocity).length() < 1e-3,
                     "{layout:?}"
                 );
                 // ...and the field does change at the fixed point.
-                assert!((f.sample(q, t).unwrap().gust - now.gust).length() > 1e-3);
+                assert!((f.sample_precise(q, t).unwrap().gust - now.gust).length() > 1e-3);
             }
         }
     }
@@ -787,9 +766,9 @@ mod tests {
         let l = f.period() as f32;
         let [e_u, e_v, _] = f.basis();
         for q in [Vec3::new(0.3, 1.0, 0.7), Vec3::new(17.2, 3.0, -4.4)] {
-            let a = f.sample(q, 0.4).unwrap().velocity;
+            let a = f.sample_precise(q, 0.4).unwrap().velocity;
             let b = f
-                .sample(q + e_u * l - e_v * (2.0 * l), 0.4)
+                .sample_precise(q + e_u * l - e_v * (2.0 * l), 0.4)
                 .unwrap()
                 .velocity;
             assert!((a - b).length() < 1e-3);
@@ -803,8 +782,8 @@ mod tests {
         .unwrap();
         let l = v.period() as f32;
         let q = Vec3::new(2.5, 3.25, 1.5);
-        let a = v.sample(q, 0.0).unwrap().gust;
-        let b = v.sample(q + Vec3::new(l, l, -l), 0.0).unwrap().gust;
+        let a = v.sample_precise(q, 0.0).unwrap().gust;
+        let b = v.sample_precise(q + Vec3::new(l, l, -l), 0.0).unwrap().gust;
         assert!((a - b).length() < 1e-3);
     }
 
@@ -818,11 +797,11 @@ mod tests {
     fn ground_and_calm_give_no_wind() {
         let f = plane(16, 0);
         assert_eq!(
-            f.sample(Vec3::new(1.0, 0.01, 1.0), 0.0).unwrap(),
+            f.sample_precise(Vec3::new(1.0, 0.01, 1.0), 0.0).unwrap(),
             WindSample::default()
         );
         assert_eq!(
-            f.sample(Vec3::new(1.0, -3.0, 1.0), 0.0).unwrap(),
+            f.sample_precise(Vec3::new(1.0, -3.0, 1.0), 0.0).unwrap(),
             WindSample::default()
         );
         let calm = WindField::generate(&WindFieldConfig {
@@ -833,34 +812,11 @@ mod tests {
         .unwrap();
         assert_eq!(calm.gust_rms(), 0.0);
         assert_eq!(
-            calm.sample(Vec3::new(1.0, 2.0, 1.0), 3.0).unwrap().velocity,
+            calm.sample_precise(Vec3::new(1.0, 2.0, 1.0), 3.0)
+                .unwrap()
+                .velocity,
             Vec3::ZERO
         );
-    }
-
-    #[test]
-    fn batch_matches_single_samples() {
-        let f = plane(32, 3);
-        let ps: Vec<Vec3> = (0..50)
-            .map(|i| Vec3::new(i as f32 * 0.7, 0.5 + i as f32 * 0.05, i as f32 * -0.3))
-            .collect();
-        let mut out = vec![Vec3::ZERO; ps.len()];
-        f.sample_batch(&ps, 2.5, &mut out).unwrap();
-        for (p, v) in ps.iter().zip(&out) {
-            assert_eq!(*v, f.sample(*p, 2.5).unwrap().velocity);
-        }
-        let mut short = vec![Vec3::ZERO; 3];
-        assert!(matches!(
-            f.sample_batch(&ps, 0.0, &mut short),
-            Err(WindError::LengthMismatch { .. })
-        ));
-        let mut bad = ps.clone();
-        bad[7].x = f32::NAN;
-        assert!(matches!(
-            f.sample_batch(&bad, 0.0, &mut out),
-            Err(WindError::NonFinitePosition { index: 7 })
-        ));
-        assert!(f.sample(Vec3::ZERO, f64::INFINITY).is_err());
     }
 
     #[test]

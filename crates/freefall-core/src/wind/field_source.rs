@@ -6,7 +6,7 @@ use super::source::{WindSample, WindSource};
 use glam::Vec3;
 
 impl WindSource for WindField {
-    /// Samples every position with the f32 fast path (same field as [`WindField::sample`] to
+    /// Samples every position with the f32 fast path (same field as [`WindField::sample_precise`] to
     /// within 1·10⁻³ m/s, see the test below). The trait has no error channel, so a
     /// non-finite position or time gets zero wind rather than NaN.
     fn sample(&self, positions: &[Vec3], time: f64, out: &mut [WindSample]) {
@@ -65,7 +65,7 @@ mod tests {
         let mut out = [WindSample::default(); 5];
         WindSource::sample(&f, &ps, 0.7, &mut out);
         for i in [0, 2] {
-            let exact = f.sample(ps[i], 0.7).unwrap();
+            let exact = f.sample_precise(ps[i], 0.7).unwrap();
             assert!((out[i].velocity - exact.velocity).length() < 1e-4);
             assert!((out[i].gust - exact.gust).length() < 1e-4);
         }
@@ -122,7 +122,7 @@ mod tests {
         );
     }
 
-    /// The f32 path against the f64 reference ([`WindField::sample`]) over positions within
+    /// The f32 path against the f64 reference ([`WindField::sample_precise`]) over positions within
     /// 1 km of the origin, heights from just above z0 to 40 m, times up to a day, for a plane
     /// and a volume on power-of-two and odd grids and an oblique wind. The stated tolerance,
     /// 1·10⁻³ m/s (0.1 % of a 1 m/s gust), covers f32 rounding of the lookup point
@@ -160,7 +160,7 @@ mod tests {
             for t in [0.0, 0.37, 123.4, 86_400.0] {
                 WindSource::sample(&f, &ps, t, &mut out);
                 for (p, o) in ps.iter().zip(&out) {
-                    let exact = f.sample(*p, t).unwrap();
+                    let exact = f.sample_precise(*p, t).unwrap();
                     let dv = (o.velocity - exact.velocity).length();
                     let dg = (o.gust - exact.gust).length();
                     worst = worst.max(dv).max(dg);

@@ -112,7 +112,7 @@ mod tests {
         for i in 0..n {
             for j in 0..n {
                 let p = e_u * i as f32 + e_v * j as f32 + Vec3::Y * h;
-                u.push(f64::from(f.sample(p, t).unwrap().velocity.dot(e_u)));
+                u.push(f64::from(f.sample_precise(p, t).unwrap().velocity.dot(e_u)));
             }
         }
         let mean = u.iter().sum::<f64>() / u.len() as f64;
@@ -160,7 +160,7 @@ mod tests {
             let points = [Vec3::new(2.5, 10.0, -1.0), Vec3::new(-7.0, 3.0, 11.0)];
             let before: Vec<WindSample> = points
                 .iter()
-                .map(|&p| raw.sample(p, 0.3).unwrap())
+                .map(|&p| raw.sample_precise(p, 0.3).unwrap())
                 .collect();
             let f = raw.with_turbulence_intensity(0.2).unwrap();
             // eq. 5.9's ratios survive: every component is scaled by the same gain.
@@ -168,7 +168,7 @@ mod tests {
                 assert!((after - gain * before).abs() < 1e-9 * before);
             }
             for (s, p) in before.iter().zip(points) {
-                let after = f.sample(p, 0.3).unwrap();
+                let after = f.sample_precise(p, 0.3).unwrap();
                 let mean = |s: &WindSample| s.velocity - s.gust;
                 assert!((mean(&after) - mean(s)).length() < 1e-5, "{layout:?}");
                 assert!(
@@ -186,13 +186,15 @@ mod tests {
             .unwrap();
         assert_eq!(calm.turbulence_intensity(), 0.0);
         assert_eq!(
-            calm.sample(Vec3::new(1.0, 2.0, 3.0), 1.0).unwrap(),
+            calm.sample_precise(Vec3::new(1.0, 2.0, 3.0), 1.0).unwrap(),
             WindSample::default()
         );
         let steady = field(FieldLayout::Plane, 16, 4.0)
             .with_turbulence_intensity(0.0)
             .unwrap();
-        let s = steady.sample(Vec3::new(1.0, 2.0, 3.0), 1.0).unwrap();
+        let s = steady
+            .sample_precise(Vec3::new(1.0, 2.0, 3.0), 1.0)
+            .unwrap();
         assert_eq!(s.gust, Vec3::ZERO);
         assert!(matches!(
             steady.with_turbulence_intensity(0.1),

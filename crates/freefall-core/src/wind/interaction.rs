@@ -108,7 +108,7 @@ impl WindCoupling {
                 value: f64::NAN,
             });
         }
-        let s = field.sample(position, t)?;
+        let s = field.sample_precise(position, t)?;
         Ok(WindStep {
             displacement: displacement_in_wind(still_air_step, s.velocity, dt),
             tilt: orientation_perturbation(s.gust, field.gust_rms() as f32, self.max_angle),
@@ -192,7 +192,7 @@ mod tests {
         let still = Vec3::new(0.01, -0.05, 0.002);
         let dt = 0.02;
         let step = c.step(&f, p0, still, 1.0, dt).unwrap();
-        let u = f.sample(p0, 1.0).unwrap().velocity;
+        let u = f.sample_precise(p0, 1.0).unwrap().velocity;
         assert!((step.displacement - (still + u * dt)).length() < 1e-7);
         // On the ground there is no wind: only the still-air step remains.
         let ground = c

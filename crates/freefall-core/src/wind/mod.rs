@@ -39,7 +39,7 @@
 //!     roughness: Terrain::Grass.roughness(),
 //!     ..WindFieldConfig::default()
 //! })?;
-//! let wind = field.sample(Vec3::new(10.0, 1.0, 5.0), 2.0)?.velocity;
+//! let wind = field.sample_precise(Vec3::new(10.0, 1.0, 5.0), 2.0)?.velocity;
 //! assert!(wind.is_finite());
 //! # Ok::<(), freefall_core::wind::WindError>(())
 //! ```
