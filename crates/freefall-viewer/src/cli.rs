@@ -180,8 +180,8 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("expected WxH like 1280x720, got {s:?}"))?;
     let side = |v: &str| -> Result<u32, String> {
-        // A negative or huge side is a number, just out of range: say so (issue 29 item 13:
-        // `-64x64` said "is not a whole number").
+        // A negative or huge side is a number, just out of range: say so (rather than call
+        // `-64x64` "not a whole number").
         let n: u32 = match v.trim().parse::<i64>() {
             Ok(n) if !(1..=16384).contains(&n) => {
                 return Err(format!("{n} is outside 1..=16384"));
@@ -323,7 +323,7 @@ impl Cli {
         }
         o.length = self.length.unwrap_or(o.length);
         // As the CLI: a disk has one size, so a --width other than its diameter is an error,
-        // not silently ignored (issue 29 item 16).
+        // not silently ignored.
         if o.shape == ShapeKind::Disk {
             if let Some(w) = self.width.filter(|&w| w != o.length) {
                 return Err(ViewerError::InvalidObject(format!(
@@ -390,7 +390,7 @@ impl Cli {
         w.pickup_speed = self.pickup_speed;
         w.blast_at = self.blast_at;
         // Refused here, before anything is built: spells so short that one frame would
-        // evaluate millions of them (issue 29: --calm-seconds 1e-30 rendered no frame).
+        // evaluate millions of them (`--calm-seconds 1e-30` would render no frame).
         if let Err(e) = freefall_core::wind::GustEnvelope::new(w.gust_config(0)) {
             let flag = match &e {
                 freefall_core::wind::WindError::SpellTooShort {
@@ -494,7 +494,7 @@ mod tests {
         assert!(parse_size("640").is_err());
         assert!(parse_size("0x10").is_err());
         assert!(parse_size("axb").is_err());
-        // Issue 29 item 13: a negative side is out of range, not "not a whole number".
+        // A negative side is out of range, not "not a whole number".
         assert_eq!(
             parse_size("-64x64"),
             Err("-64 is outside 1..=16384".to_string())
@@ -502,7 +502,7 @@ mod tests {
         assert!(parse_size("99999999999x1").unwrap_err().contains("outside"));
     }
 
-    /// Issue 29 item 16: the viewer ignored `--width` for a disk; the CLI refuses it.
+    /// A `--width` for a disk is refused, as the CLI refuses it (a disk has one size).
     #[test]
     fn a_disk_with_another_width_is_refused() {
         let err = parse(&["--shape", "disk", "--length", "0.01", "--width", "0.5"])
@@ -637,7 +637,7 @@ mod tests {
             assert!(parse(args).is_err(), "{args:?}");
         }
         // Spells so short a frame would evaluate millions of them: refused before anything
-        // is built, naming the flag (issue 29).
+        // is built, naming the flag.
         for (args, flag) in [
             (
                 &["--gusts", "--calm-seconds", "1e-30"][..],

@@ -182,7 +182,7 @@ fn a_bad_database_file_is_one_line_and_a_non_zero_exit() {
     }
 }
 
-/// Issue 17 item 14: a FIFO as `--db` is refused at once instead of blocking forever.
+/// A FIFO as `--db` is refused at once instead of blocking forever.
 #[cfg(unix)]
 #[test]
 fn a_fifo_as_database_is_refused_without_blocking() {
@@ -201,7 +201,7 @@ fn a_fifo_as_database_is_refused_without_blocking() {
     assert!(line.contains("not a regular file"), "{line}");
 }
 
-/// Issue 17 items 11 and 12: a size the CLI accepts but the device cannot render is one
+/// A size the CLI accepts but the device cannot render is one
 /// line and exit 1 (it was a wgpu panic, exit 101); a negative pitch in its documented
 /// range is accepted; a screenshot path that is a directory is refused.
 #[test]
@@ -332,7 +332,7 @@ fn window_opens_under_xvfb_renders_frames_and_exits_zero() {
     );
 }
 
-/// Runs the binary through `sh` with `redirections` (issue 29 items 5 and 14).
+/// Runs the binary through `sh` with `redirections` (closed or full standard streams).
 fn sh(args: &str, redirections: &str) -> Output {
     let mut cmd = Command::new("sh");
     cmd.arg("-c")
