@@ -1,6 +1,8 @@
 //! Emitters as components: an area that follows its entity.
 
 use bevy::ecs::component::Component;
+use bevy::ecs::reflect::ReflectComponent;
+use bevy::reflect::Reflect;
 use bevy::math::Vec3;
 use bevy::transform::components::Transform;
 use freefall::core::runtime::{EmitterArea, EmitterConfig, PetalKindId};
@@ -11,7 +13,7 @@ use crate::convert::to_ff;
 ///
 /// The runtime's areas are horizontal disks and axis-aligned boxes, so the entity's rotation
 /// and scale are not applied; only its world translation moves the area.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Reflect)]
 pub enum EmitterShape {
     /// A horizontal disk of this radius (≥ 0) centred on the entity.
     Disk {
@@ -46,18 +48,19 @@ impl EmitterShape {
 /// moves its area with the entity's `GlobalTransform` every frame (the transform of the
 /// previous frame's propagation: one frame behind a parent that moves).
 ///
-/// Changing `rate`, `soft_cap` or raising `budget` takes effect at the next frame;
+/// Changing `spawn_rate`, `soft_cap` or raising `budget` takes effect at the next frame;
 /// `mix` and `size_jitter` are read when the emitter is added. Despawning the entity (or
 /// removing the component) removes the emitter from the field with its slots and the petals
 /// in them, so a game can spawn and despawn emitters for ever in constant memory; the later
 /// emitters' slots move down (`PetalStorm::emitter_index` follows).
-#[derive(Component, Clone, Debug, PartialEq)]
+#[derive(Component, Clone, Debug, PartialEq, Reflect)]
+#[reflect(Component)]
 #[require(Transform)]
 pub struct PetalEmitter {
     /// Release area around the entity.
     pub shape: EmitterShape,
     /// New petals per second (finite, ≥ 0).
-    pub rate: f32,
+    pub spawn_rate: f32,
     /// Most petals of this emitter alive at once: its slots in the field (≥ 1).
     pub budget: usize,
     /// `(kind, weight)` pairs: each petal's kind is drawn with probability proportional to
@@ -72,10 +75,10 @@ pub struct PetalEmitter {
 
 impl PetalEmitter {
     /// An emitter of one kind over a horizontal disk, ±15 % size spread, no soft cap.
-    pub fn disk(radius: f32, rate: f32, budget: usize, kind: PetalKindId) -> Self {
+    pub fn disk(radius: f32, spawn_rate: f32, budget: usize, kind: PetalKindId) -> Self {
         PetalEmitter {
             shape: EmitterShape::Disk { radius },
-            rate,
+            spawn_rate,
             budget,
             mix: vec![(kind, 1.0)],
             size_jitter: 0.15,
@@ -84,10 +87,10 @@ impl PetalEmitter {
     }
 
     /// An emitter of one kind over an axis-aligned box (`half_extents`, m).
-    pub fn cuboid(half_extents: Vec3, rate: f32, budget: usize, kind: PetalKindId) -> Self {
+    pub fn cuboid(half_extents: Vec3, spawn_rate: f32, budget: usize, kind: PetalKindId) -> Self {
         PetalEmitter {
             shape: EmitterShape::Box { half_extents },
-            ..PetalEmitter::disk(0.0, rate, budget, kind)
+            ..PetalEmitter::disk(0.0, spawn_rate, budget, kind)
         }
     }
 
@@ -107,7 +110,7 @@ impl PetalEmitter {
     pub(crate) fn config_at(&self, at: Vec3) -> EmitterConfig {
         // Built with `new` and then set, so fields the runtime adds later keep their defaults.
         let kind = self.mix.first().map_or(0, |&(k, _)| k);
-        let mut config = EmitterConfig::new(self.shape.area_at(at), self.rate, self.budget, kind);
+        let mut config = EmitterConfig::new(self.shape.area_at(at), self.spawn_rate, self.budget, kind);
         config.mix = self.mix.clone();
         config.size_jitter = self.size_jitter;
         config.soft_cap = self.soft_cap;

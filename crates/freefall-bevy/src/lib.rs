@@ -89,7 +89,9 @@ mod world;
 pub use emitter::{EmitterShape, PetalEmitter};
 pub use error::StormError;
 pub use local_wind::LocalWindSource;
-pub use plugin::{BurstPetals, FreefallPlugin, FreefallSystems, KillPetal, PetalLanded};
+pub use plugin::{
+    BurstPetals, FreefallPlugin, FreefallSystems, KillPetal, PetalLanded, StormFailed,
+};
 pub use render::{PetalAssets, PetalRendering, PetalSlot};
 pub use storm::{LandedOn, PetalKindSpec, PetalStorm, StormBuilder, StormSnapshot};
 pub use wind::{CustomWind, Wind};

@@ -5,6 +5,8 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use bevy::ecs::component::Component;
+use bevy::ecs::reflect::ReflectComponent;
+use bevy::reflect::Reflect;
 use bevy::ecs::entity::Entity;
 use bevy::math::Vec3;
 use bevy::transform::components::Transform;
@@ -16,13 +18,14 @@ use crate::error::StormError;
 /// A local wind source at its entity (`docs/physics.md#local-sources`): its position follows
 /// the entity's `GlobalTransform` every frame, and despawning the entity (or removing the
 /// component) removes it. The storm's wind blows underneath (`Wind`), the sources add to it.
-#[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[derive(Component, Clone, Copy, Debug, PartialEq, Reflect)]
+#[reflect(Component)]
 #[require(Transform)]
 pub enum LocalWindSource {
     /// A radial outflow ([`RadialBlast`]) from the entity, blowing from the frame it is
     /// added (a jump landing, an explosion): peak volume flux `flux` m³/s, core radius
     /// `core_radius` m, decaying over `decay_time` s (may be infinite: a steady fan).
-    Blast {
+    RadialBlast {
         /// Peak volume flux Q₀, m³/s.
         flux: f32,
         /// Core radius, m.
@@ -43,7 +46,7 @@ pub enum LocalWindSource {
     },
     /// The wake of the entity moving through the air ([`MovingWake`]): its velocity is the
     /// entity's, from its motion between frames.
-    Wake {
+    MovingWake {
         /// The body's half width, m.
         half_width: f32,
         /// The body's length, m.
@@ -68,7 +71,7 @@ impl LocalWindSource {
     pub(crate) fn place(&self, at: Vec3, time: f64) -> Result<Placed, StormError> {
         let p = to_ff(at);
         Ok(match *self {
-            LocalWindSource::Blast {
+            LocalWindSource::RadialBlast {
                 flux,
                 core_radius,
                 decay_time,
@@ -89,7 +92,7 @@ impl LocalWindSource {
                 updraft,
                 height,
             )?)),
-            LocalWindSource::Wake {
+            LocalWindSource::MovingWake {
                 half_width,
                 length,
                 reach,

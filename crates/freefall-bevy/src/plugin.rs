@@ -5,22 +5,28 @@ use bevy::ecs::change_detection::{DetectChanges, Ref};
 use bevy::ecs::entity::Entity;
 use bevy::ecs::lifecycle::RemovedComponents;
 use bevy::ecs::message::{Message, MessageReader, MessageWriter};
+use bevy::ecs::schedule::common_conditions::resource_exists;
 use bevy::ecs::schedule::{IntoScheduleConfigs, SystemSet};
 use bevy::ecs::system::{Query, Res, ResMut};
 use bevy::math::Vec3;
 use bevy::time::Time;
 use bevy::transform::components::GlobalTransform;
+use bevy::transform::helper::TransformHelper;
 use bevy::transform::TransformSystems;
-use freefall::core::runtime::PetalKindId;
+use freefall::core::runtime::{PetalKindId, Removal};
 
 use crate::emitter::{EmitterShape, PetalEmitter};
+use crate::error::StormError;
 use crate::local_wind::LocalWindSource;
 use crate::render::{self, PetalRendering};
 use crate::storm::PetalStorm;
 use crate::world::PetalCollider;
 
 /// Adds the systems that drive a [`PetalStorm`] resource, in `PostUpdate` before transform
-/// propagation, in the order of [`FreefallSystems`]. Without the resource they do nothing.
+/// propagation, in the order of [`FreefallSystems`]. They run only while the resource
+/// exists (`run_if(resource_exists::<PetalStorm>)`); messages sent meanwhile expire as
+/// Bevy's messages do. Registers the components for reflection (`app.register_type`) and
+/// the messages [`BurstPetals`], [`KillPetal`], [`PetalLanded`] and [`StormFailed`].
 ///
 /// [`FreefallPlugin::default`] also draws the petals with Bevy's PBR renderer, the
 /// default way of [`PetalRendering`]; [`FreefallPlugin::rendered`] picks the way;
@@ -113,8 +119,33 @@ impl BurstPetals {
 pub struct KillPetal {
     /// The petal's slot.
     pub slot: usize,
-    /// Fade it out where it is instead of removing it at once.
-    pub fade: bool,
+    /// At once ([`Removal::Immediate`], the default) or faded out where it is
+    /// ([`Removal::Fade`]).
+    pub removal: Removal,
+}
+
+impl KillPetal {
+    /// Removes the petal in `slot` at once.
+    pub fn immediate(slot: usize) -> Self {
+        KillPetal {
+            slot,
+            removal: Removal::Immediate,
+        }
+    }
+}
+
+/// An operation of the plugin's systems was refused: a burst from an entity that is no
+/// emitter, a kill of a slot the storm lacks, an emitter below the ground, a collider or
+/// local wind source with a bad shape. Written once per refusal (every one, in the order
+/// they happened), also in a `MinimalPlugins` app; the refusal is logged as a warning too
+/// (when a log plugin is installed). Read it with a `MessageReader<StormFailed>`.
+#[derive(Message, Debug)]
+pub struct StormFailed {
+    /// The emitter, collider or wind source entity whose component or message was refused;
+    /// `None` for a kill or the step itself.
+    pub entity: Option<Entity>,
+    /// Why.
+    pub error: StormError,
 }
 
 /// A petal came to rest this frame, on the ground or on a collider: written by the plugin
@@ -136,6 +167,10 @@ impl Plugin for FreefallPlugin {
         app.add_message::<BurstPetals>()
             .add_message::<KillPetal>()
             .add_message::<PetalLanded>()
+            .add_message::<StormFailed>()
+            .register_type::<PetalEmitter>()
+            .register_type::<PetalCollider>()
+            .register_type::<LocalWindSource>()
             .configure_sets(
                 PostUpdate,
                 (
@@ -153,7 +188,8 @@ impl Plugin for FreefallPlugin {
                         .chain()
                         .in_set(FreefallSystems::Emitters),
                     step_storm.in_set(FreefallSystems::Step),
-                ),
+                )
+                    .run_if(resource_exists::<PetalStorm>),
             );
         if let Some(rendering) = self.rendering {
             render::build(app, rendering, self.cast_shadows);
@@ -161,21 +197,50 @@ impl Plugin for FreefallPlugin {
     }
 }
 
-fn sync_emitters(
-    storm: Option<ResMut<PetalStorm>>,
-    emitters: Query<(Entity, Ref<PetalEmitter>, Ref<GlobalTransform>)>,
-    mut removed: RemovedComponents<PetalEmitter>,
+/// Records a refused operation: counted and logged by the storm, written as a
+/// [`StormFailed`] message for the game.
+fn report(
+    storm: &mut PetalStorm,
+    failures: &mut MessageWriter<StormFailed>,
+    entity: Option<Entity>,
+    error: StormError,
 ) {
-    let Some(mut storm) = storm else {
-        return;
-    };
+    storm.report(&error);
+    failures.write(StormFailed { entity, error });
+}
+
+/// Where an entity is in the world now. The `GlobalTransform` of an entity spawned this
+/// frame is still the identity (propagation runs after the plugin's systems), so its pose
+/// is computed from its own and its ancestors' `Transform`s: an emitter, collider or wind
+/// source works from the frame it is spawned in.
+fn world_pose(
+    entity: Entity,
+    at: &Ref<GlobalTransform>,
+    transforms: &TransformHelper,
+) -> GlobalTransform {
+    if at.is_added() {
+        transforms
+            .compute_global_transform(entity)
+            .unwrap_or(**at)
+    } else {
+        **at
+    }
+}
+
+fn sync_emitters(
+    mut storm: ResMut<PetalStorm>,
+    emitters: Query<(Entity, Ref<PetalEmitter>, Ref<GlobalTransform>)>,
+    transforms: TransformHelper,
+    mut removed: RemovedComponents<PetalEmitter>,
+    mut failures: MessageWriter<StormFailed>,
+) {
     for entity in removed.read() {
         if let Err(e) = storm.retire_emitter(entity) {
-            storm.report(e);
+            report(&mut storm, &mut failures, Some(entity), e);
         }
     }
     for (entity, emitter, at) in &emitters {
-        let at_world = at.translation();
+        let at_world = world_pose(entity, &at, &transforms).translation();
         let result = match storm.emitter_index(entity) {
             None => storm.add_emitter(entity, &emitter, at_world).map(|_| ()),
             Some(index) if emitter.is_changed() => storm.update_emitter(index, &emitter, at_world),
@@ -183,92 +248,78 @@ fn sync_emitters(
             Some(_) => Ok(()),
         };
         if let Err(e) = result {
-            storm.report(e);
+            report(&mut storm, &mut failures, Some(entity), e);
         }
     }
 }
 
 fn sync_colliders(
-    storm: Option<ResMut<PetalStorm>>,
+    mut storm: ResMut<PetalStorm>,
     colliders: Query<(Entity, Ref<PetalCollider>, Ref<GlobalTransform>)>,
+    transforms: TransformHelper,
     mut removed: RemovedComponents<PetalCollider>,
+    mut failures: MessageWriter<StormFailed>,
 ) {
-    let Some(mut storm) = storm else {
-        return;
-    };
     for entity in removed.read() {
         if let Err(e) = storm.remove_collider(entity) {
-            storm.report(e);
+            report(&mut storm, &mut failures, Some(entity), e);
         }
     }
     for (entity, collider, at) in &colliders {
-        // A just-spawned entity's `GlobalTransform` is still the identity (propagation runs
-        // after these systems): wait a frame rather than put the collider at the origin.
-        if at.is_added() {
-            continue;
-        }
         let changed = collider.is_changed() || at.is_changed();
-        if let Err(e) = storm.sync_collider(entity, &collider, &at, changed) {
-            storm.report(e);
+        let pose = world_pose(entity, &at, &transforms);
+        if let Err(e) = storm.sync_collider(entity, &collider, &pose, changed) {
+            report(&mut storm, &mut failures, Some(entity), e);
         }
     }
 }
 
 fn sync_local_winds(
-    storm: Option<ResMut<PetalStorm>>,
+    mut storm: ResMut<PetalStorm>,
     time: Res<Time>,
     sources: Query<(Entity, Ref<LocalWindSource>, Ref<GlobalTransform>)>,
+    transforms: TransformHelper,
     mut removed: RemovedComponents<LocalWindSource>,
+    mut failures: MessageWriter<StormFailed>,
 ) {
-    let Some(mut storm) = storm else {
-        return;
-    };
     for entity in removed.read() {
         storm.remove_local_wind(entity);
     }
     for (entity, source, at) in &sources {
-        // As for colliders: a just-spawned entity's `GlobalTransform` is not propagated yet.
-        if at.is_added() {
-            continue;
-        }
         let result = storm.sync_local_wind(
             entity,
             &source,
-            at.translation(),
+            world_pose(entity, &at, &transforms).translation(),
             source.is_changed(),
             time.delta_secs(),
         );
         if let Err(e) = result {
-            storm.report(e);
+            report(&mut storm, &mut failures, Some(entity), e);
         }
     }
 }
 
 fn step_storm(
-    storm: Option<ResMut<PetalStorm>>,
+    mut storm: ResMut<PetalStorm>,
     time: Res<Time>,
     mut bursts: MessageReader<BurstPetals>,
     mut kills: MessageReader<KillPetal>,
     mut landings: MessageWriter<PetalLanded>,
+    mut failures: MessageWriter<StormFailed>,
 ) {
-    let Some(mut storm) = storm else {
-        bursts.clear();
-        kills.clear();
-        return;
-    };
     for kill in kills.read() {
-        if let Err(e) = storm.kill(kill.slot, kill.fade) {
-            storm.report(e);
+        if let Err(e) = storm.kill(kill.slot, kill.removal) {
+            report(&mut storm, &mut failures, None, e);
         }
     }
     for burst in bursts.read() {
         if let Err(e) = storm.burst(burst.emitter, burst) {
-            storm.report(e);
+            report(&mut storm, &mut failures, Some(burst.emitter), e);
         }
     }
     // Bevy's default `Time` here is the virtual clock: 0 while paused, scaled by its speed.
     if let Err(e) = storm.step(time.delta_secs()) {
-        storm.report(e);
+        report(&mut storm, &mut failures, None, e);
     }
     for (slot, position, on) in storm.take_landings() {
         landings.write(PetalLanded { slot, position, on });

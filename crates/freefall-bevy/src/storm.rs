@@ -203,7 +203,6 @@ impl StormBuilder {
             emitters: HashMap::new(),
             colliders: HashMap::new(),
             errors: 0,
-            last_error: None,
             resting: Vec::new(),
             locals: HashMap::new(),
         })
@@ -222,6 +221,15 @@ pub(crate) struct KindLook {
 
 /// The petal storm of a scene: its kinds, its wind and its field of petals. Build one with
 /// [`StormBuilder`] and insert it as a resource; [`crate::FreefallPlugin`] steps it.
+///
+/// One storm per app, by design: a storm is one field, and one field already holds any
+/// number of emitters, kinds, colliders and local wind sources, stepped together on all
+/// cores in one pass. Two petal systems in one world would share the same ground, the same
+/// colliders and the same air, so they are one field; making them two would step,
+/// extract and draw each separately and split a scene's petals between queries
+/// (`nearest_airborne` in one storm would not see the other's). Places that really are
+/// apart (two levels, a split screen of two worlds) are apart in the field already when
+/// their emitters are; a second, unrelated world is a second `App`.
 #[derive(Resource)]
 pub struct PetalStorm {
     config: FieldConfig,
@@ -234,7 +242,6 @@ pub struct PetalStorm {
     emitters: HashMap<Entity, usize>,
     colliders: HashMap<Entity, ColliderHandle>,
     errors: u64,
-    last_error: Option<StormError>,
     /// Which slots were resting after the last step (to report new landings).
     resting: Vec<bool>,
     /// The [`crate::LocalWindSource`]s of the scene, blowing over `wind`.
@@ -491,15 +498,11 @@ impl PetalStorm {
         self.colliders.len()
     }
 
-    /// How many frames' bursts, kills or emitter changes were refused so far (each is also
-    /// logged as a warning).
+    /// How many of the plugin's operations (bursts, kills, emitter, collider and wind source
+    /// changes, steps) were refused so far; each is a [`crate::StormFailed`] message, with
+    /// its error, and a logged warning.
     pub fn error_count(&self) -> u64 {
         self.errors
-    }
-
-    /// The latest refused operation's error, taken (so the next call sees only newer ones).
-    pub fn take_error(&mut self) -> Option<StormError> {
-        self.last_error.take()
     }
 
     pub(crate) fn kinds(&self) -> &[KindLook] {
@@ -514,11 +517,11 @@ impl PetalStorm {
             .map_or(1.0, |look| look.drawn_scale)
     }
 
-    /// Records an error of a system (no system can return one to the game).
-    pub(crate) fn report(&mut self, error: StormError) {
+    /// Counts and logs an error of a system (the plugin also writes it as a
+    /// [`crate::StormFailed`] message: no system can return one to the game).
+    pub(crate) fn report(&mut self, error: &StormError) {
         bevy::log::warn!("freefall: {error}");
         self.errors += 1;
-        self.last_error = Some(error);
     }
 
     /// Adds (or creates the field with) the emitter of `entity` at world position `at`.
@@ -597,7 +600,7 @@ impl PetalStorm {
     ) -> Result<(), StormError> {
         let field = self.field.as_mut().ok_or(StormError::NoField)?;
         field.set_area(index, emitter.shape.area_at(at))?;
-        field.set_spawn_rate(index, emitter.rate)?;
+        field.set_spawn_rate(index, emitter.spawn_rate)?;
         field.set_soft_cap(index, emitter.soft_cap)?;
         let slots = field.emitter_slots(index)?.len();
         if emitter.budget > slots {
@@ -658,8 +661,8 @@ impl PetalStorm {
         Ok(field.burst(index, &b)?)
     }
 
-    /// Removes the petal of `slot`.
-    /// Removes the petal in `slot` now (faded out where it is with `fade`), and returns
+    /// Removes the petal in `slot` now (at once, or faded out where it is with
+    /// [`Removal::Fade`]), and returns
     /// whether there was a live one. Unlike a [`crate::KillPetal`] message, which the plugin
     /// applies in `PostUpdate`, the petal is gone for every query that follows in the same
     /// frame: two nets calling [`PetalStorm::nearest_airborne`] and then `kill` never catch
@@ -668,14 +671,9 @@ impl PetalStorm {
     /// # Errors
     /// [`StormError::NoField`] before the first emitter, [`StormError::Runtime`] for a slot
     /// the storm does not have.
-    pub fn kill(&mut self, slot: usize, fade: bool) -> Result<bool, StormError> {
+    pub fn kill(&mut self, slot: usize, removal: Removal) -> Result<bool, StormError> {
         let field = self.field.as_mut().ok_or(StormError::NoField)?;
-        let how = if fade {
-            Removal::Fade
-        } else {
-            Removal::Immediate
-        };
-        Ok(field.kill(slot, how)?)
+        Ok(field.kill(slot, removal)?)
     }
 
     /// The storm's state now, to [`PetalStorm::restore`] later (rollback netcode, replays,

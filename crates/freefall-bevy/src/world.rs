@@ -4,6 +4,8 @@ use std::sync::Arc;
 
 use bevy::asset::RenderAssetUsages;
 use bevy::ecs::component::Component;
+use bevy::ecs::reflect::ReflectComponent;
+use bevy::reflect::Reflect;
 use bevy::math::{UVec2, Vec2, Vec3};
 use bevy::mesh::{Indices, Mesh, PrimitiveTopology};
 use bevy::transform::components::GlobalTransform;
@@ -354,7 +356,8 @@ fn grid_mesh(
 /// multiplies the sizes (a box's half extents per axis; a sphere's radius by the largest
 /// scale factor; a capsule's half length by the y scale and its radius by the larger of
 /// the x and z scales). A removed component or despawned entity removes the collider.
-#[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[derive(Component, Clone, Copy, Debug, PartialEq, Reflect)]
+#[reflect(Component)]
 pub enum PetalCollider {
     /// A ball.
     Sphere {

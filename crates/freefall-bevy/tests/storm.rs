@@ -13,13 +13,13 @@ use freefall_bevy::freefall::core::runtime::Phase;
 use freefall_bevy::freefall::core::synthesis::Preset;
 use freefall_bevy::{
     BurstPetals, FreefallPlugin, KillPetal, PetalEmitter, PetalKindSpec, PetalRendering, PetalSlot,
-    PetalStorm, StormBuilder, StormError,
+    PetalStorm, StormBuilder, StormError, StormFailed,
 };
 
 mod common;
 #[path = "common/render.rs"]
 mod render;
-use common::simulation_app;
+use common::{failures, simulation_app};
 use render::{
     assert_alike, capture, compare, logged_errors, petal_coverage, read_reference, reference_path,
     render_app, render_lock, storm, updating_references, NOTICEABLE_TOLERANCE, SIZE,
@@ -160,7 +160,7 @@ fn bursts_and_kills_arrive_as_messages() {
         .expect("finite query")
         .expect("a petal near the release point");
     app.world_mut()
-        .write_message(KillPetal { slot, fade: false });
+        .write_message(KillPetal::immediate(slot));
     run(&mut app, 1);
     let storm = storm_of(&app);
     assert_eq!(storm.alive(), 119);
@@ -172,11 +172,11 @@ fn bursts_and_kills_arrive_as_messages() {
     app.world_mut()
         .write_message(BurstPetals::at(stranger, Vec3::new(0.0, 3.0, 0.0), 5));
     run(&mut app, 1);
-    let mut storm = app.world_mut().resource_mut::<PetalStorm>();
-    assert_eq!(storm.error_count(), 1);
+    assert_eq!(storm_of(&app).error_count(), 1);
     assert!(matches!(
-        storm.take_error(),
-        Some(StormError::UnknownEmitter(e)) if e == stranger
+        failures(&app),
+        [StormFailed { entity: Some(by), error: StormError::UnknownEmitter(e) }]
+            if *e == stranger && *by == stranger
     ));
 }
 
@@ -204,7 +204,7 @@ fn an_emitter_follows_its_transform_and_several_emitters_share_the_field() {
     app.world_mut()
         .write_message(BurstPetals::at(moving, Vec3::new(7.0, 2.0, -3.0), 10));
     app.world_mut().entity_mut(moving).insert(PetalEmitter {
-        rate: 600.0,
+        spawn_rate: 600.0,
         ..PetalEmitter::disk(0.0, 0.0, 50, 0)
     });
     run(&mut app, 3);
@@ -230,6 +230,106 @@ fn an_emitter_follows_its_transform_and_several_emitters_share_the_field() {
         );
     }
     assert_eq!(storm.error_count(), 0);
+}
+
+/// Before a storm is inserted the plugin's systems do not run (`run_if`), the emitter
+/// waits, and a burst sent meanwhile expires as any Bevy message does (two frames) rather
+/// than being applied to the storm inserted later. The components are registered for
+/// reflection (inspectors, scenes).
+#[test]
+fn without_a_storm_the_plugin_waits_and_old_messages_expire() {
+    use bevy::ecs::reflect::ReflectComponent;
+    use std::time::Duration;
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        FreefallPlugin::simulation_only(),
+    ))
+    .insert_resource(bevy::time::TimeUpdateStrategy::ManualDuration(
+        Duration::from_secs_f64(common::FRAME),
+    ));
+    common::collect_failures(&mut app);
+    app.finish();
+    app.cleanup();
+    let tree = app
+        .world_mut()
+        .spawn((
+            PetalEmitter::disk(0.5, 0.0, 100, 0),
+            Transform::from_xyz(0.0, 3.0, 0.0),
+        ))
+        .id();
+    app.world_mut()
+        .write_message(BurstPetals::at(tree, Vec3::new(0.0, 3.0, 0.0), 30));
+    run(&mut app, 3);
+    app.insert_resource(storm(4));
+    run(&mut app, 1);
+    let storm = storm_of(&app);
+    assert_eq!(storm.capacity(), 100);
+    assert_eq!(storm.alive(), 0, "a stale burst was applied");
+    assert!(failures(&app).is_empty());
+
+    let registry = app.world().resource::<AppTypeRegistry>().read();
+    for id in [
+        std::any::TypeId::of::<PetalEmitter>(),
+        std::any::TypeId::of::<freefall_bevy::PetalCollider>(),
+        std::any::TypeId::of::<freefall_bevy::LocalWindSource>(),
+    ] {
+        let registration = registry.get(id).expect("registered");
+        assert!(registration.data::<ReflectComponent>().is_some());
+    }
+}
+
+/// An emitter, a collider and a wind source spawned in the middle of a game work from the
+/// frame they are spawned in, even as the child of a cart: their `GlobalTransform` is not
+/// propagated yet then (it is the identity, an emitter at the origin would be below the
+/// ground), so the plugin computes it from the entity's and its parents' `Transform`s.
+#[test]
+fn an_emitter_spawned_on_a_cart_releases_from_its_first_frame() {
+    let mut app = simulation_app(storm(6));
+    run(&mut app, 3);
+    let cart = app
+        .world_mut()
+        .spawn(Transform::from_xyz(4.0, 0.5, -2.0))
+        .id();
+    let tree = app
+        .world_mut()
+        .spawn((
+            PetalEmitter::disk(0.0, 6000.0, 40, 0),
+            Transform::from_xyz(0.0, 2.5, 0.0),
+            ChildOf(cart),
+        ))
+        .id();
+    app.world_mut().spawn((
+            freefall_bevy::PetalCollider::Cuboid {
+                half_extents: Vec3::new(0.5, 0.02, 0.5),
+            },
+            Transform::from_xyz(0.0, 1.0, 0.0),
+            ChildOf(cart),
+        ));
+    run(&mut app, 1);
+    let storm = storm_of(&app);
+    assert!(failures(&app).is_empty(), "{:?}", failures(&app));
+    assert_eq!(storm.emitter_index(tree), Some(0));
+    assert_eq!(storm.capacity(), 40);
+    assert_eq!(storm.collider_count(), 1);
+    let collider = storm.field().expect("field").colliders()[0].1;
+    let centre = collider.signed_distance(freefall_bevy::freefall::core::glam::Vec3::new(
+        4.0, 1.5, -2.0,
+    ));
+    // The table's top is 2 cm above its centre at (4, 1.5, −2), not at the origin.
+    assert!((centre + 0.02).abs() < 1e-5, "table centre at distance {centre}");
+    // Petals released in the first step, at the cart's tree, 3 m up.
+    let released: Vec<Vec3> = storm
+        .phases()
+        .zip(storm.positions())
+        .filter(|(phase, _)| *phase != Phase::Free)
+        .map(|(_, p)| p)
+        .collect();
+    assert!(!released.is_empty(), "nothing released on the first frame");
+    for p in &released {
+        assert!(p.distance(Vec3::new(4.0, 3.0, -2.0)) < 0.1, "petal at {p}");
+    }
 }
 
 #[test]

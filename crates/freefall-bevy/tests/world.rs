@@ -7,7 +7,7 @@ use bevy::mesh::{Indices, VertexAttributeValues};
 use bevy::prelude::*;
 use freefall_bevy::convert::{ToBevy, ToFreefall};
 use freefall_bevy::freefall::core::glam as ff;
-use freefall_bevy::freefall::core::runtime::{Phase, RuntimeError};
+use freefall_bevy::freefall::core::runtime::{Phase, Removal, RuntimeError};
 use freefall_bevy::freefall::core::synthesis::Preset;
 use freefall_bevy::freefall::core::world::{Collider, Ground, Heightfield, WorldError};
 use freefall_bevy::{
@@ -17,7 +17,7 @@ use freefall_bevy::{
 
 /// Frame length, s.
 mod common;
-use common::simulation_app;
+use common::{failures, simulation_app};
 
 /// A builder with one petal kind (two falls from 4 m) in still air.
 fn builder() -> StormBuilder {
@@ -110,12 +110,14 @@ fn petals_rest_on_a_moving_table_and_never_end_inside_it() {
         app.update();
         let storm = storm_of(&app);
         let field = storm.field().expect("field");
-        // The collider joins once its transform has propagated (the second frame), at its
-        // entity's pose, not at the origin.
-        assert_eq!(field.colliders().len(), usize::from(frame > 0));
-        let Some(&(_, collider)) = field.colliders().first() else {
-            continue;
-        };
+        // The collider joins with the field, on the first frame, at its entity's pose (not
+        // at the origin, where its unpropagated `GlobalTransform` would put it).
+        assert_eq!(field.colliders().len(), 1);
+        let (_, collider) = field.colliders()[0];
+        if frame == 0 {
+            let top = ff::Vec3::new(0.0, 1.05, 0.0);
+            assert!(collider.signed_distance(top).abs() < 1e-5);
+        }
         for (_, p) in live(storm) {
             max_inside = max_inside.max(-collider.signed_distance(p));
         }
@@ -221,14 +223,20 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
         .set_ground(&PetalGround::Flat { height: f32::NAN })
         .is_err());
     let mut app = simulation_app(storm);
-    app.world_mut().spawn((
-        PetalEmitter::disk(0.2, 100.0, 50, 0),
-        Transform::from_xyz(0.0, 1.0, 0.0),
-    ));
-    app.world_mut().spawn((
-        PetalCollider::Sphere { radius: 0.0 },
-        Transform::from_xyz(0.0, 3.0, 0.0),
-    ));
+    let below = app
+        .world_mut()
+        .spawn((
+            PetalEmitter::disk(0.2, 100.0, 50, 0),
+            Transform::from_xyz(0.0, 1.0, 0.0),
+        ))
+        .id();
+    let flat = app
+        .world_mut()
+        .spawn((
+            PetalCollider::Sphere { radius: 0.0 },
+            Transform::from_xyz(0.0, 3.0, 0.0),
+        ))
+        .id();
     for _ in 0..5 {
         app.update();
     }
@@ -242,12 +250,25 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
     for _ in 0..5 {
         app.update();
     }
-    let mut storm = app.world_mut().resource_mut::<PetalStorm>();
+    let storm = storm_of(&app);
     assert!(storm.field().is_some());
-    assert!(matches!(
-        storm.take_error(),
-        Some(StormError::Runtime(RuntimeError::World(_)))
-    ));
+    // Every refusal is a message naming its entity, not only the last one.
+    let failed = failures(&app);
+    assert_eq!(failed.len() as u64, storm.error_count());
+    let of = |entity| failed.iter().filter(move |f| f.entity == Some(entity));
+    assert!(of(below).count() >= 5, "{failed:?}");
+    assert!(
+        of(below).all(|f| matches!(
+            f.error,
+            StormError::Runtime(RuntimeError::EmitterBelowGround { .. })
+        )),
+        "{failed:?}"
+    );
+    assert!(of(flat).count() >= 1, "{failed:?}");
+    assert!(
+        of(flat).all(|f| matches!(f.error, StormError::Runtime(RuntimeError::World(_)))),
+        "{failed:?}"
+    );
 }
 
 /// Issue 30: a despawned emitter leaked its slots (its spawn rate was only set to 0). A
@@ -257,11 +278,9 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
 fn a_despawned_emitter_gives_its_slots_back_over_a_thousand_cycles() {
     let app_with_tree = || {
         let mut app = simulation_app(builder().build().expect("storm"));
-        // The global transform given too: the plugin reads it before Bevy propagates it.
         app.world_mut().spawn((
             PetalEmitter::disk(1.0, 200.0, 150, 0),
             Transform::from_xyz(0.0, 4.0, 0.0),
-            GlobalTransform::from_xyz(0.0, 4.0, 0.0),
         ));
         app.update();
         app
@@ -273,7 +292,6 @@ fn a_despawned_emitter_gives_its_slots_back_over_a_thousand_cycles() {
             .spawn((
                 PetalEmitter::disk(0.5, 600.0, 200, 0),
                 Transform::from_xyz(2.0, 3.0, 0.0),
-                GlobalTransform::from_xyz(2.0, 3.0, 0.0),
             ))
             .id();
         cycled.update();
@@ -282,7 +300,7 @@ fn a_despawned_emitter_gives_its_slots_back_over_a_thousand_cycles() {
             storm_of(&cycled).capacity(),
             350,
             "cycle {cycle}: {:?}",
-            cycled.world_mut().resource_mut::<PetalStorm>().take_error()
+            failures(&cycled).last()
         );
         cycled.world_mut().despawn(cart);
         cycled.update();
@@ -491,7 +509,6 @@ fn catches_in_one_frame_get_different_petals_and_resting_ones_are_found() {
     app.world_mut().spawn((
         PetalEmitter::disk(1.0, 30.0, 200, 0),
         Transform::from_xyz(0.0, 4.0, 0.0),
-        GlobalTransform::from_xyz(0.0, 4.0, 0.0),
     ));
     // 7 s at 30 petals a second: the first have landed, the last are still falling.
     for _ in 0..420 {
@@ -500,10 +517,10 @@ fn catches_in_one_frame_get_different_petals_and_resting_ones_are_found() {
     let net = Vec3::new(0.0, 3.0, 0.0);
     let mut storm = app.world_mut().resource_mut::<PetalStorm>();
     let (first, _) = storm.nearest_airborne(net, 10.0).unwrap().expect("a petal");
-    assert!(storm.kill(first, false).unwrap());
+    assert!(storm.kill(first, Removal::Immediate).unwrap());
     let (second, _) = storm.nearest_airborne(net, 10.0).unwrap().expect("another");
     assert_ne!(first, second);
-    assert!(!storm.kill(first, false).unwrap(), "killed twice");
+    assert!(!storm.kill(first, Removal::Immediate).unwrap(), "killed twice");
     // Within a radius: resting and falling petals alike, exactly those inside it.
     let centre = Vec3::new(0.0, 0.8, 0.0);
     let found: Vec<_> = storm.petals_within(centre, 1.5).collect();
@@ -539,7 +556,6 @@ fn each_landing_is_reported_once_with_what_it_rests_on() {
     app.world_mut().spawn((
         PetalEmitter::disk(1.5, 300.0, 300, 0),
         Transform::from_xyz(0.0, 3.0, 0.0),
-        GlobalTransform::from_xyz(0.0, 3.0, 0.0),
     ));
     // A table top over half of the release area, its top at y = 1.05.
     let table = app
@@ -604,7 +620,6 @@ fn a_restored_snapshot_replays_bit_for_bit() {
     app.world_mut().spawn((
         PetalEmitter::disk(1.0, 200.0, 300, 0),
         Transform::from_xyz(0.0, 3.0, 0.0),
-        GlobalTransform::from_xyz(0.0, 3.0, 0.0),
     ));
     app.world_mut().spawn((
         PetalCollider::Sphere { radius: 0.4 },
@@ -662,7 +677,6 @@ fn local_wind_components_follow_their_entity_and_a_game_wind_blows() {
     app.world_mut().spawn((
         PetalEmitter::disk(0.5, 200.0, 200, 0),
         Transform::from_xyz(0.0, 3.0, 0.0),
-        GlobalTransform::from_xyz(0.0, 3.0, 0.0),
     ));
     for _ in 0..120 {
         app.update();
@@ -679,7 +693,7 @@ fn local_wind_components_follow_their_entity_and_a_game_wind_blows() {
     let fan = app
         .world_mut()
         .spawn((
-            LocalWindSource::Blast {
+            LocalWindSource::RadialBlast {
                 flux: 20.0,
                 core_radius: 0.3,
                 decay_time: f32::INFINITY,
@@ -747,12 +761,11 @@ fn a_wake_follows_its_moving_entity_and_a_bad_custom_wind_is_refused() {
     app.world_mut().spawn((
         PetalEmitter::disk(0.5, 50.0, 50, 0),
         Transform::from_xyz(0.0, 3.0, 0.0),
-        GlobalTransform::from_xyz(0.0, 3.0, 0.0),
     ));
     let runner = app
         .world_mut()
         .spawn((
-            LocalWindSource::Wake {
+            LocalWindSource::MovingWake {
                 half_width: 0.3,
                 length: 0.5,
                 reach: 4.0,

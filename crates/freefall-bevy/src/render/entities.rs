@@ -5,6 +5,9 @@
 use bevy::app::{App, PostUpdate};
 use bevy::camera::visibility::Visibility;
 use bevy::ecs::component::Component;
+use bevy::ecs::reflect::ReflectComponent;
+use bevy::reflect::Reflect;
+use bevy::ecs::schedule::common_conditions::resource_exists;
 use bevy::ecs::schedule::IntoScheduleConfigs;
 use bevy::ecs::system::{Commands, Local, Query, Res};
 use bevy::light::NotShadowCaster;
@@ -25,7 +28,8 @@ use crate::storm::PetalStorm;
 /// Its `Transform` is the slot's petal (uniform scale: the petal's length, shrunk with its
 /// fade, since one shared material has one opacity); it is `Visibility::Hidden` while the
 /// slot is free.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+#[reflect(Component)]
 pub struct PetalSlot {
     slot: usize,
     /// The kind whose mesh and material the entity carries now.
@@ -40,12 +44,13 @@ impl PetalSlot {
 }
 
 pub(super) fn build(app: &mut App) {
-    app.add_systems(
+    app.register_type::<PetalSlot>().add_systems(
         PostUpdate,
         (spawn_petal_entities, write_petal_transforms)
             .chain()
             .after(create_petal_assets)
-            .in_set(FreefallSystems::Render),
+            .in_set(FreefallSystems::Render)
+            .run_if(resource_exists::<PetalStorm>),
     );
 }
 
@@ -53,14 +58,11 @@ pub(super) fn build(app: &mut App) {
 /// emitter's); `spawned` counts the slots that have one.
 fn spawn_petal_entities(
     mut commands: Commands,
-    storm: Option<Res<PetalStorm>>,
+    storm: Res<PetalStorm>,
     assets: Res<PetalAssets>,
     slots: Query<(bevy::ecs::entity::Entity, &PetalSlot)>,
     mut spawned: Local<usize>,
 ) {
-    let Some(storm) = storm else {
-        return;
-    };
     let capacity = storm.capacity();
     if capacity < *spawned {
         for (entity, slot) in &slots {
@@ -117,7 +119,7 @@ fn petal_transform(instance: &Instance, drawn_scale: f32) -> Option<Transform> {
 /// Copies the field's instances into the petal entities (in parallel), touching only those
 /// that changed, so resting petals cost no transform propagation or upload.
 fn write_petal_transforms(
-    storm: Option<Res<PetalStorm>>,
+    storm: Res<PetalStorm>,
     assets: Res<PetalAssets>,
     mut petals: Query<(
         &mut PetalSlot,
@@ -127,9 +129,6 @@ fn write_petal_transforms(
         &mut MeshMaterial3d<StandardMaterial>,
     )>,
 ) {
-    let Some(storm) = storm else {
-        return;
-    };
     let Some(field) = storm.field() else {
         return;
     };

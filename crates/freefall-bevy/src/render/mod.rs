@@ -5,6 +5,7 @@
 use bevy::app::{App, PostUpdate};
 use bevy::asset::{Assets, Handle, RenderAssetUsages};
 use bevy::ecs::resource::Resource;
+use bevy::ecs::schedule::common_conditions::resource_exists;
 use bevy::ecs::schedule::IntoScheduleConfigs;
 use bevy::ecs::system::{Res, ResMut};
 use bevy::mesh::{Indices, Mesh, PrimitiveTopology};
@@ -77,7 +78,9 @@ pub(crate) fn build(app: &mut App, rendering: PetalRendering, cast_shadows: bool
     })
     .add_systems(
         PostUpdate,
-        create_petal_assets.in_set(FreefallSystems::Render),
+        create_petal_assets
+            .in_set(FreefallSystems::Render)
+            .run_if(resource_exists::<PetalStorm>),
     );
     match rendering {
         PetalRendering::Entities => entities::build(app),
@@ -108,14 +111,11 @@ fn petal_mesh(mesh: &PetalMesh) -> Mesh {
 /// Creates the kinds' meshes (and, for entity rendering, materials) once the storm has a
 /// field.
 fn create_petal_assets(
-    storm: Option<Res<PetalStorm>>,
+    storm: Res<PetalStorm>,
     mut assets: ResMut<PetalAssets>,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
 ) {
-    let Some(storm) = storm else {
-        return;
-    };
     if !assets.meshes.is_empty() || storm.field().is_none() {
         return;
     }
