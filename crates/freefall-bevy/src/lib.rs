@@ -31,7 +31,9 @@
 //!
 //! Real petals are small (a sakura petal is 1.3 cm: a pixel or two at 20 m):
 //! [`PetalKindSpec::drawn_scale`] draws a kind larger than it is, in both rendering modes,
-//! leaving its physics and positions as they are.
+//! leaving its physics and positions as they are; [`PetalKindSpec::look`] gives it a
+//! texture, roughness, metallic, reflectance and glow of its own ([`PetalLook`]), also in
+//! both modes.
 //!
 //! ```
 //! use bevy::prelude::*;
@@ -80,6 +82,7 @@ pub mod convert;
 mod emitter;
 mod error;
 mod local_wind;
+mod look;
 mod plugin;
 mod render;
 mod storm;
@@ -89,6 +92,7 @@ mod world;
 pub use emitter::{EmitterShape, PetalEmitter};
 pub use error::StormError;
 pub use local_wind::LocalWindSource;
+pub use look::PetalLook;
 pub use plugin::{
     BurstPetals, FreefallPlugin, FreefallSystems, KillPetal, PetalLanded, StormFailed,
 };

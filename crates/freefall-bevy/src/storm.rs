@@ -19,6 +19,7 @@ use freefall::db::Database;
 use crate::convert::{from_ff, to_ff, ToFreefall};
 use crate::emitter::{EmitterShape, PetalEmitter};
 use crate::error::StormError;
+use crate::look::PetalLook;
 use crate::wind::Wind;
 use crate::world::{PetalCollider, PetalGround};
 use bevy::transform::components::GlobalTransform;
@@ -47,10 +48,14 @@ pub struct PetalKindSpec {
     /// petal larger than 1 may dip into the ground or a collider it rests on where the
     /// surface curves within its size.
     pub drawn_scale: f32,
+    /// Its surface: a texture, roughness, metallic, reflectance, glow (default: the plain
+    /// look, [`PetalLook::default`]), in both rendering modes.
+    pub look: PetalLook,
 }
 
 impl PetalKindSpec {
-    /// A kind of `preset` in `color`: 12 falls from 6 m, seed 0, drawn at its true size.
+    /// A kind of `preset` in `color`: 12 falls from 6 m, seed 0, drawn at its true size with
+    /// the plain look.
     pub fn new(preset: Preset, color: Color) -> Self {
         PetalKindSpec {
             preset,
@@ -59,6 +64,7 @@ impl PetalKindSpec {
             release_height: 6.0,
             seed: 0,
             drawn_scale: 1.0,
+            look: PetalLook::default(),
         }
     }
 }
@@ -68,8 +74,8 @@ impl PetalKindSpec {
 pub struct StormBuilder {
     config: FieldConfig,
     motions: Option<MotionLibrary>,
-    /// Each kind's mesh outline and drawn scale.
-    outlines: Vec<(MeshOutline, f32)>,
+    /// Each kind's mesh outline, drawn scale and look.
+    outlines: Vec<(MeshOutline, f32, PetalLook)>,
     wind: Wind,
     ground: PetalGround,
 }
@@ -95,7 +101,7 @@ impl StormBuilder {
     ///
     /// # Errors
     /// [`StormError::InvalidParameter`] for a release height or a drawn scale that is not
-    /// finite and > 0, and the runtime's or synthesizer's errors ([`StormError::Runtime`]).
+    /// finite and > 0 or a look out of range ([`PetalLook`]'s fields), and the runtime's or synthesizer's errors ([`StormError::Runtime`]).
     pub fn add_kind(&mut self, spec: &PetalKindSpec) -> Result<PetalKindId, StormError> {
         if !(spec.release_height.is_finite() && spec.release_height > 0.0) {
             return Err(StormError::InvalidParameter {
@@ -111,6 +117,7 @@ impl StormBuilder {
                 expected: "finite and > 0 (1 draws the true size)",
             });
         }
+        spec.look.check()?;
         let synth = Synthesizer::new(Database::builtin().segment_set());
         let falls = SynthesizedFalls {
             tint: spec.color.to_linear().to_f32_array(),
@@ -124,8 +131,11 @@ impl StormBuilder {
             None => self.motions.insert(MotionLibrary::new(60.0)?),
         };
         let id = motions.add_synthesized(&synth, &spec.preset, &falls)?;
-        self.outlines
-            .push((MeshOutline::of(&spec.preset.body.shape()), spec.drawn_scale));
+        self.outlines.push((
+            MeshOutline::of(&spec.preset.body.shape()),
+            spec.drawn_scale,
+            spec.look.clone(),
+        ));
         Ok(id)
     }
 
@@ -189,11 +199,12 @@ impl StormBuilder {
                 .kinds()
                 .iter()
                 .zip(&self.outlines)
-                .map(|(k, &(outline, drawn_scale))| KindLook {
-                    outline,
+                .map(|(k, (outline, drawn_scale, look))| KindLook {
+                    outline: *outline,
                     aspect: k.aspect(),
-                    drawn_scale,
+                    drawn_scale: *drawn_scale,
                     color: Color::LinearRgba(bevy::color::LinearRgba::from_f32_array(k.tint)),
+                    look: look.clone(),
                 })
                 .collect(),
             motions: Some(motions),
@@ -209,7 +220,8 @@ impl StormBuilder {
     }
 }
 
-/// How a kind is drawn: its mesh outline, width over length, size multiplier and colour.
+/// How a kind is drawn: its mesh outline, width over length, size multiplier, colour and
+/// surface.
 #[derive(Clone, Debug)]
 pub(crate) struct KindLook {
     pub(crate) outline: MeshOutline,
@@ -217,6 +229,8 @@ pub(crate) struct KindLook {
     /// [`PetalKindSpec::drawn_scale`].
     pub(crate) drawn_scale: f32,
     pub(crate) color: Color,
+    /// [`PetalKindSpec::look`].
+    pub(crate) look: PetalLook,
 }
 
 /// The petal storm of a scene: its kinds, its wind and its field of petals. Build one with

@@ -198,3 +198,111 @@ fn a_drawn_scale_grows_the_petals_in_both_modes_and_moves_none() {
     );
     assert_alike("drawn_scale", &instanced, &entities);
 }
+
+/// The texture the look test puts on the pink petals: its first half along the petal's
+/// length (u < 0.5) black, the rest white.
+const HALF_BLACK: Handle<Image> = bevy::asset::uuid_handle!("6c1f2a0e-8f43-4b7e-9d0a-1f5e3c2b7a91");
+
+fn half_black_image() -> Image {
+    use bevy::asset::RenderAssetUsages;
+    use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
+    let (w, h) = (8u32, 2u32);
+    let data: Vec<u8> = (0..w * h)
+        .flat_map(|i| if i % w < w / 2 { [0, 0, 0, 255] } else { [255; 4] })
+        .collect();
+    Image::new(
+        Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        data,
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::RENDER_WORLD,
+    )
+}
+
+/// The seed-7 storm with its own looks: the pink petals half black (a texture) and glossy,
+/// the leaves half metallic and glowing faintly red.
+fn storm_with_looks() -> PetalStorm {
+    use freefall_bevy::freefall::core::synthesis::Preset;
+    use freefall_bevy::{PetalKindSpec, PetalLook, StormBuilder, Wind};
+    let mut builder = StormBuilder::new(7);
+    let spec = |preset, color, seed, look| PetalKindSpec {
+        falls: 3,
+        release_height: 3.5,
+        seed,
+        look,
+        ..PetalKindSpec::new(preset, color)
+    };
+    let striped = PetalLook {
+        base_color_texture: Some(HALF_BLACK),
+        perceptual_roughness: 0.3,
+        ..PetalLook::default()
+    };
+    let glowing = PetalLook {
+        metallic: 0.5,
+        emissive: LinearRgba::rgb(0.4, 0.0, 0.0),
+        ..PetalLook::default()
+    };
+    builder
+        .add_kind(&spec(Preset::petal(), Color::srgb(1.0, 0.45, 0.6), 1, striped))
+        .expect("petal kind");
+    builder
+        .add_kind(&spec(Preset::leaf(), Color::srgb(0.3, 0.6, 0.2), 9, glowing))
+        .expect("leaf kind");
+    builder
+        .wind(Wind::Uniform {
+            velocity: Vec3::new(1.0, 0.0, 0.0),
+        })
+        .build()
+        .expect("storm")
+}
+
+#[test]
+fn a_kinds_own_look_is_drawn_alike_in_both_modes() {
+    let _gpu = render_lock();
+    let reference = read_reference(&reference_path());
+    let frame = |rendering| {
+        let (mut app, target, _tree) =
+            render_app_with(FreefallPlugin::rendered(rendering), storm_with_looks());
+        app.world_mut()
+            .resource_mut::<Assets<Image>>()
+            .insert(&HALF_BLACK, half_black_image())
+            .expect("insert the texture");
+        for _ in 0..FRAMES {
+            app.update();
+        }
+        capture(&mut app, target)
+    };
+    let instanced = frame(PetalRendering::Instanced);
+    let entities = frame(PetalRendering::Entities);
+    assert_eq!(logged_errors(), 0, "Bevy or wgpu logged errors");
+    // The same look through the StandardMaterial of the entity path and the instanced
+    // shader's parameters: the same texture mapping, the same lighting.
+    assert_alike("petal_look", &instanced, &entities);
+    // And not the default look (the reference frame: the same storm, plain petals): half of
+    // every pink petal is black now, and the leaves' red glow turns them from leaf green to
+    // yellow-brown, so most petal and leaf pixels change and few still read as either.
+    let (mean, noticeable, _) = compare(&instanced, &reference);
+    let (plain, looked) = (petal_coverage(&reference), petal_coverage(&instanced));
+    println!(
+        "own look vs plain: mean ΔE {mean:.3}, {:.3}% of pixels noticeably different; petal \
+         and leaf pixels {:.3}% plain, {:.3}% with the looks",
+        noticeable * 100.0,
+        plain * 100.0,
+        looked * 100.0
+    );
+    assert!(
+        noticeable > 0.5 * plain,
+        "the looks changed only {:.3}% of the pixels",
+        noticeable * 100.0
+    );
+    assert!(
+        looked < 0.85 * plain,
+        "petal and leaf pixels: {:.3}% with the looks, {:.3}% plain",
+        looked * 100.0,
+        plain * 100.0
+    );
+}

@@ -22,8 +22,9 @@ mod instanced;
 pub use entities::PetalSlot;
 
 /// How [`crate::FreefallPlugin`] draws the petals. Both light the petals with the scene's
-/// lights (Bevy's PBR lighting with a perceptual roughness of 0.7 and a reflectance of 0.3,
-/// both faces lit) and draw a fading petal as shrinking.
+/// lights (Bevy's PBR lighting with each kind's [`crate::PetalLook`]: by default a
+/// perceptual roughness of 0.7 and a reflectance of 0.3; both faces lit) and draw a fading
+/// petal as shrinking.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum PetalRendering {
     /// One entity per petal slot ([`PetalSlot`]) with its kind's shared mesh and
@@ -42,7 +43,8 @@ pub enum PetalRendering {
     /// depth, normal or motion-vector prepasses (so not in SSAO, and without motion vectors
     /// for TAA or motion blur; drawn forward, untested with the deferred renderer), drawn in
     /// every 3D camera and cast into every shadow map (no render layers, no frustum
-    /// culling), and their look is fixed (colour from the kind's tint; no custom material).
+    /// culling), and their surface is the kind's [`crate::PetalLook`] (colour, texture,
+    /// roughness, metallic, reflectance, emissive; not `StandardMaterial`'s other maps).
     /// The default:
     /// its per-frame update costs 0.15–0.55× the entity path's at 10 000 and 100 000
     /// petals, for the same image (BENCHMARKS.md, `tests/instanced.rs`).
@@ -58,17 +60,13 @@ pub enum PetalRendering {
 pub struct PetalAssets {
     /// Each kind's cupped sheet: one unit long, as wide as the kind's aspect ratio.
     pub meshes: Vec<Handle<Mesh>>,
-    /// Each kind's material (double-sided, its colour from the kind's spec); empty with
-    /// [`PetalRendering::Instanced`], whose shader has the same look built in.
+    /// Each kind's material (double-sided, its colour and [`crate::PetalLook`] from the
+    /// kind's spec); empty with [`PetalRendering::Instanced`], whose shader draws the same
+    /// look from the kind's parameters.
     pub materials: Vec<Handle<StandardMaterial>>,
     rendering: Option<PetalRendering>,
     cast_shadows: bool,
 }
-
-/// The perceptual roughness of every petal (also in `petal_instanced.wgsl`).
-const PETAL_ROUGHNESS: f32 = 0.7;
-/// The reflectance of every petal (also in `petal_instanced.wgsl`).
-const PETAL_REFLECTANCE: f32 = 0.3;
 
 pub(crate) fn build(app: &mut App, rendering: PetalRendering, cast_shadows: bool) {
     app.insert_resource(PetalAssets {
@@ -125,10 +123,14 @@ fn create_petal_assets(
             .meshes
             .push(meshes.add(petal_mesh(&PetalMesh::build(look.outline, look.aspect))));
         if with_materials {
+            let surface = &look.look;
             assets.materials.push(materials.add(StandardMaterial {
                 base_color: look.color,
-                perceptual_roughness: PETAL_ROUGHNESS,
-                reflectance: PETAL_REFLECTANCE,
+                base_color_texture: surface.base_color_texture.clone(),
+                perceptual_roughness: surface.perceptual_roughness,
+                metallic: surface.metallic,
+                reflectance: surface.reflectance,
+                emissive: surface.emissive,
                 double_sided: true,
                 cull_mode: None::<Face>,
                 ..StandardMaterial::default()

@@ -11,7 +11,8 @@
 //!    write;
 //! 4. draw: per kind, the mesh's vertices (slot 0) and its range of that buffer (slot 1,
 //!    per instance) in one `draw_indexed`; `petal_lit.wgsl` lights the petals with
-//!    `bevy_pbr`'s `apply_pbr_lighting` over the view's bind groups.
+//!    `bevy_pbr`'s `apply_pbr_lighting` over the view's bind groups and the kind's
+//!    [`material`] group (its `PetalLook`).
 //!
 //! With shadows cast, [`shadow`] adds the same batches to the shadow views.
 
@@ -41,7 +42,7 @@ use bevy::render::render_phase::{
     InputUniformIndex, PhaseItem, RenderCommand, RenderCommandResult, SetItemPipeline,
     TrackedRenderPass, ViewBinnedRenderPhases,
 };
-use bevy::render::render_resource::CachedRenderPipelineId;
+use bevy::render::render_resource::{BindGroupLayoutDescriptor, CachedRenderPipelineId};
 use bevy::render::render_resource::{
     BufferUsages, PipelineCache, RawBufferVec, RenderPipelineDescriptor, SpecializedMeshPipeline,
     SpecializedMeshPipelineError, SpecializedMeshPipelines, VertexAttribute, VertexFormat,
@@ -60,7 +61,10 @@ use super::{create_petal_assets, PetalAssets};
 use crate::plugin::FreefallSystems;
 use crate::storm::PetalStorm;
 
+mod material;
 mod shadow;
+
+use material::{ExtractedLook, PetalMaterials, SetPetalMaterial};
 
 /// The entity that draws one kind's petals (one per kind, spawned with the kinds' meshes);
 /// its render-world copy is the `Opaque3d` phase item.
@@ -91,6 +95,8 @@ struct ExtractedPetals {
     kinds: Vec<u32>,
     /// Each kind's `PetalKindSpec::drawn_scale`.
     drawn_scales: Vec<f32>,
+    /// Each kind's `PetalKindSpec::look`.
+    looks: Vec<ExtractedLook>,
 }
 
 /// The visible records grouped by kind, on the GPU (render world).
@@ -117,6 +123,8 @@ impl Default for PetalInstanceBuffer {
 struct PetalPipeline {
     mesh_pipeline: MeshPipeline,
     shader: Handle<Shader>,
+    /// The kinds' material group ([`material`]).
+    material_layout: BindGroupLayoutDescriptor,
 }
 
 /// The first shader location of the per-instance attributes (the mesh's attributes use
@@ -132,9 +140,10 @@ impl SpecializedMeshPipeline for PetalPipeline {
         layout: &MeshVertexBufferLayoutRef,
     ) -> Result<RenderPipelineDescriptor, SpecializedMeshPipelineError> {
         let mut descriptor = self.mesh_pipeline.specialize(key, layout)?;
-        // The view (0) and view binding-array (1) groups only: no mesh uniforms, no
-        // material (the instance records carry the pose and colour).
-        descriptor.layout.truncate(2);
+        // The view (0) and view binding-array (1) groups, then the kind's material instead
+        // of the mesh uniforms (the instance records carry the pose and colour).
+        descriptor.layout.truncate(material::MATERIAL_GROUP);
+        descriptor.layout.push(self.material_layout.clone());
         descriptor.primitive.cull_mode = None;
         descriptor.label = Some("freefall petal instances pipeline".into());
         // `pbr_functions` imports the standard material's bindings (unused here).
@@ -171,6 +180,7 @@ type DrawPetalBatch = (
     SetItemPipeline,
     SetMeshViewBindGroup<0>,
     SetMeshViewBindingArrayBindGroup<1>,
+    SetPetalMaterial,
     DrawPetalInstances,
 );
 
@@ -254,6 +264,7 @@ pub(super) fn build(app: &mut App, cast_shadows: bool) {
     render_app
         .init_resource::<ExtractedPetals>()
         .init_resource::<PetalInstanceBuffer>()
+        .init_resource::<PetalMaterials>()
         .init_resource::<SpecializedMeshPipelines<PetalPipeline>>()
         .add_render_command::<Opaque3d, DrawPetalBatch>()
         .add_systems(RenderStartup, init_pipeline.after(MeshPipelineSystems))
@@ -263,6 +274,7 @@ pub(super) fn build(app: &mut App, cast_shadows: bool) {
             (
                 queue_petal_batches.in_set(RenderSystems::QueueMeshes),
                 prepare_petal_instances.in_set(RenderSystems::PrepareResources),
+                material::prepare_petal_materials.in_set(RenderSystems::PrepareBindGroups),
             ),
         );
     if cast_shadows {
@@ -295,6 +307,7 @@ fn init_pipeline(
     commands.insert_resource(PetalPipeline {
         mesh_pipeline: mesh_pipeline.clone(),
         shader: load_embedded_asset!(asset_server.as_ref(), "petal_lit.wgsl"),
+        material_layout: material::layout(),
     });
 }
 
@@ -303,6 +316,7 @@ fn extract_petals(storm: Extract<Option<Res<PetalStorm>>>, mut out: ResMut<Extra
     out.instances.clear();
     out.kinds.clear();
     out.drawn_scales.clear();
+    out.looks.clear();
     let Some(storm) = storm.as_ref() else {
         return;
     };
@@ -311,6 +325,8 @@ fn extract_petals(storm: Extract<Option<Res<PetalStorm>>>, mut out: ResMut<Extra
         out.kinds.extend_from_slice(field.slot_kinds());
         out.drawn_scales
             .extend(storm.kinds().iter().map(|look| look.drawn_scale));
+        out.looks
+            .extend(storm.kinds().iter().map(|kind| ExtractedLook::of(&kind.look)));
     }
 }
 

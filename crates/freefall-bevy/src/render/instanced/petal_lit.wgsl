@@ -1,8 +1,10 @@
 // Petals drawn instanced from freefall's instance records, lit by bevy_pbr.
 //
 // Vertex buffer 0: the kind's mesh (position, normal, uv at locations 0..2); buffer 1 the
-// records (see petal_instance.wgsl). The look matches the entity path's StandardMaterial:
-// roughness 0.7, reflectance 0.3, double-sided, fog on, shadows received.
+// records (see petal_instance.wgsl); group 2 the kind's look (material.rs). The look matches
+// the entity path's StandardMaterial made from the same PetalLook: base colour (the
+// record's tint times the texture), roughness, metallic, reflectance, emissive,
+// double-sided, fog on, shadows received.
 
 #import bevy_pbr::{
     mesh_view_bindings::view,
@@ -13,9 +15,20 @@
 }
 #import freefall_bevy::petal_instance::{petal_rotation, petal_world_position, rotate_by}
 
+// A kind's PetalLook (PetalMaterialUniform in material.rs).
+struct PetalMaterial {
+    emissive: vec4<f32>,
+    roughness_metallic_reflectance: vec3<f32>,
+}
+
+@group(2) @binding(0) var<uniform> petal_material: PetalMaterial;
+@group(2) @binding(1) var petal_texture: texture_2d<f32>;
+@group(2) @binding(2) var petal_sampler: sampler;
+
 struct Vertex {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
     @location(8) position_length: vec4<f32>,
     @location(9) rotation: vec4<f32>,
     @location(10) tint: vec4<f32>,
@@ -26,6 +39,7 @@ struct PetalVertexOutput {
     @location(0) world_position: vec4<f32>,
     @location(1) world_normal: vec3<f32>,
     @location(2) color: vec3<f32>,
+    @location(3) uv: vec2<f32>,
 }
 
 @vertex
@@ -37,15 +51,20 @@ fn vertex(in: Vertex) -> PetalVertexOutput {
     out.position = position_world_to_clip(world);
     out.world_normal = rotate_by(q, in.normal);
     out.color = in.tint.rgb;
+    out.uv = in.uv;
     return out;
 }
 
 @fragment
 fn fragment(in: PetalVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
     var pbr_input = pbr_types::pbr_input_new();
-    pbr_input.material.base_color = vec4<f32>(in.color, 1.0);
-    pbr_input.material.perceptual_roughness = 0.7;
-    pbr_input.material.reflectance = vec3<f32>(0.3);
+    let texel = textureSample(petal_texture, petal_sampler, in.uv);
+    let rmr = petal_material.roughness_metallic_reflectance;
+    pbr_input.material.base_color = vec4<f32>(in.color * texel.rgb, 1.0);
+    pbr_input.material.perceptual_roughness = rmr.x;
+    pbr_input.material.metallic = rmr.y;
+    pbr_input.material.reflectance = vec3<f32>(rmr.z);
+    pbr_input.material.emissive = petal_material.emissive;
     pbr_input.material.flags = pbr_types::STANDARD_MATERIAL_FLAGS_ALPHA_MODE_OPAQUE
         | pbr_types::STANDARD_MATERIAL_FLAGS_DOUBLE_SIDED_BIT
         | pbr_types::STANDARD_MATERIAL_FLAGS_FOG_ENABLED_BIT;
