@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
-use bevy::app::PluginsState;
+use bevy::app::{Plugins, PluginsState};
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::log::tracing::{Event, Level, Subscriber};
@@ -105,57 +105,15 @@ pub fn render_lock() -> MutexGuard<'static, ()> {
 }
 
 /// The headless scene: ground, a "tree" emitter, a sun with shadows, a camera rendering
-/// into an image, the petals drawn by `plugin`. The first app of a process installs the
-/// logger (it counts the errors for [`logged_errors`]); later ones log through it.
+/// into an image, the petals drawn by `plugin` (a [`headless_app`]).
 pub fn render_app(plugin: FreefallPlugin) -> (App, Handle<Image>, Entity) {
     render_app_with(plugin, storm(7))
 }
 
 /// [`render_app`] with another storm.
 pub fn render_app_with(plugin: FreefallPlugin, storm: PetalStorm) -> (App, Handle<Image>, Entity) {
-    let mut app = App::new();
-    let plugins = DefaultPlugins
-        .set(WindowPlugin {
-            primary_window: None,
-            exit_condition: ExitCondition::DontExit,
-            ..default()
-        })
-        .set(RenderPlugin {
-            // Every pipeline ready at the first frame: the frame is deterministic.
-            synchronous_pipeline_compilation: true,
-            ..default()
-        })
-        .disable::<WinitPlugin>()
-        .disable::<PipelinedRenderingPlugin>();
-    if !LOGGER_INSTALLED.swap(true, Ordering::SeqCst) {
-        app.add_plugins(plugins.set(LogPlugin {
-            custom_layer: error_counter,
-            ..default()
-        }));
-    } else {
-        app.add_plugins(plugins.disable::<LogPlugin>());
-    }
-    app.add_plugins(plugin)
-        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
-            FRAME,
-        )))
-        .insert_resource(ClearColor(Color::srgb(0.55, 0.7, 0.9)))
-        .insert_resource(GlobalAmbientLight {
-            brightness: 1500.0,
-            ..default()
-        })
-        .insert_resource(storm)
-        .init_resource::<Captured>();
-    while app.plugins_state() == PluginsState::Adding {
-        bevy::tasks::tick_global_task_pools_on_main_thread();
-    }
-    app.finish();
-    app.cleanup();
-
+    let (mut app, target) = headless_app(plugin, storm);
     let world = app.world_mut();
-    let mut target = Image::new_target_texture(SIZE.0, SIZE.1, TextureFormat::Rgba8UnormSrgb, None);
-    target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
-    let target = world.resource_mut::<Assets<Image>>().add(target);
     let ground = world
         .resource_mut::<Assets<Mesh>>()
         .add(Plane3d::default().mesh().size(12.0, 12.0));
@@ -178,18 +136,79 @@ pub fn render_app_with(plugin: FreefallPlugin, storm: PetalStorm) -> (App, Handl
         },
         Transform::from_xyz(3.0, 8.0, 4.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
-    world.spawn((
-        Camera3d::default(),
-        // Camera off while the storm develops: only the last frames are rendered.
-        Camera {
-            is_active: false,
-            ..default()
-        },
-        RenderTarget::Image(target.clone().into()),
-        Tonemapping::AcesFitted,
+    spawn_camera(
+        &mut app,
+        &target,
         Transform::from_xyz(0.0, 1.8, 4.0).looking_at(Vec3::new(0.0, 1.2, 0.0), Vec3::Y),
-    ));
+    );
     (app, target, tree)
+}
+
+/// A headless app (no window, every pipeline compiled at its first frame, [`FRAME`] per
+/// update) with `plugins` (the freefall plugin, a game's) and `storm`, the sky colour and ambient light of the test scenes,
+/// and the image a camera of [`spawn_camera`] renders into; no scene yet. The first app of
+/// a process installs the logger (it counts the errors for [`logged_errors`]); later ones
+/// log through it.
+pub fn headless_app<M>(plugins: impl Plugins<M>, storm: PetalStorm) -> (App, Handle<Image>) {
+    let mut app = App::new();
+    let defaults = DefaultPlugins
+        .set(WindowPlugin {
+            primary_window: None,
+            exit_condition: ExitCondition::DontExit,
+            ..default()
+        })
+        .set(RenderPlugin {
+            // Every pipeline ready at the first frame: the frame is deterministic.
+            synchronous_pipeline_compilation: true,
+            ..default()
+        })
+        .disable::<WinitPlugin>()
+        .disable::<PipelinedRenderingPlugin>();
+    if !LOGGER_INSTALLED.swap(true, Ordering::SeqCst) {
+        app.add_plugins(defaults.set(LogPlugin {
+            custom_layer: error_counter,
+            ..default()
+        }));
+    } else {
+        app.add_plugins(defaults.disable::<LogPlugin>());
+    }
+    app.add_plugins(plugins)
+        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
+            FRAME,
+        )))
+        .insert_resource(ClearColor(Color::srgb(0.55, 0.7, 0.9)))
+        .insert_resource(GlobalAmbientLight {
+            brightness: 1500.0,
+            ..default()
+        })
+        .insert_resource(storm)
+        .init_resource::<Captured>();
+    while app.plugins_state() == PluginsState::Adding {
+        bevy::tasks::tick_global_task_pools_on_main_thread();
+    }
+    app.finish();
+    app.cleanup();
+    let mut target = Image::new_target_texture(SIZE.0, SIZE.1, TextureFormat::Rgba8UnormSrgb, None);
+    target.texture_descriptor.usage |= TextureUsages::COPY_SRC;
+    let target = app.world_mut().resource_mut::<Assets<Image>>().add(target);
+    (app, target)
+}
+
+/// A camera at `at` rendering into `target`, switched off until [`capture`] (only the
+/// captured frames are rendered).
+pub fn spawn_camera(app: &mut App, target: &Handle<Image>, at: Transform) -> Entity {
+    app.world_mut()
+        .spawn((
+            Camera3d::default(),
+            Camera {
+                is_active: false,
+                ..default()
+            },
+            RenderTarget::Image(target.clone().into()),
+            Tonemapping::AcesFitted,
+            at,
+        ))
+        .id()
 }
 
 /// The captured frame, written by the screenshot observer.
