@@ -2,8 +2,8 @@
 
 use bevy::ecs::component::Component;
 use bevy::ecs::reflect::ReflectComponent;
-use bevy::reflect::Reflect;
 use bevy::math::Vec3;
+use bevy::reflect::Reflect;
 use bevy::transform::components::Transform;
 use freefall::core::runtime::{EmitterArea, EmitterConfig, PetalKindId};
 
@@ -110,7 +110,8 @@ impl PetalEmitter {
     pub(crate) fn config_at(&self, at: Vec3) -> EmitterConfig {
         // Built with `new` and then set, so fields the runtime adds later keep their defaults.
         let kind = self.mix.first().map_or(0, |&(k, _)| k);
-        let mut config = EmitterConfig::new(self.shape.area_at(at), self.spawn_rate, self.budget, kind);
+        let mut config =
+            EmitterConfig::new(self.shape.area_at(at), self.spawn_rate, self.budget, kind);
         config.mix = self.mix.clone();
         config.size_jitter = self.size_jitter;
         config.soft_cap = self.soft_cap;

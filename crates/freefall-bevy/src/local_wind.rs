@@ -5,10 +5,10 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use bevy::ecs::component::Component;
-use bevy::ecs::reflect::ReflectComponent;
-use bevy::reflect::Reflect;
 use bevy::ecs::entity::Entity;
+use bevy::ecs::reflect::ReflectComponent;
 use bevy::math::Vec3;
+use bevy::reflect::Reflect;
 use bevy::transform::components::Transform;
 use freefall::core::wind::{DustDevil, LocalWind, MovingWake, RadialBlast, WindSource};
 

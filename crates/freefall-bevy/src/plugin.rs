@@ -219,9 +219,7 @@ fn world_pose(
     transforms: &TransformHelper,
 ) -> GlobalTransform {
     if at.is_added() {
-        transforms
-            .compute_global_transform(entity)
-            .unwrap_or(**at)
+        transforms.compute_global_transform(entity).unwrap_or(**at)
     } else {
         **at
     }

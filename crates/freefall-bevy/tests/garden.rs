@@ -78,7 +78,10 @@ fn mean_drift_east_of(app: &mut App, from: Vec3, frames: usize) -> (f32, usize) 
         .iter()
         .filter_map(|(slot, p)| after.get(slot).map(|q| q.x - p.x))
         .collect();
-    (moves.iter().sum::<f32>() / moves.len().max(1) as f32, moves.len())
+    (
+        moves.iter().sum::<f32>() / moves.len().max(1) as f32,
+        moves.len(),
+    )
 }
 
 fn world_position(app: &mut App, entity: Entity) -> Vec3 {

@@ -208,7 +208,13 @@ fn half_black_image() -> Image {
     use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
     let (w, h) = (8u32, 2u32);
     let data: Vec<u8> = (0..w * h)
-        .flat_map(|i| if i % w < w / 2 { [0, 0, 0, 255] } else { [255; 4] })
+        .flat_map(|i| {
+            if i % w < w / 2 {
+                [0, 0, 0, 255]
+            } else {
+                [255; 4]
+            }
+        })
         .collect();
     Image::new(
         Extent3d {
@@ -247,10 +253,20 @@ fn storm_with_looks() -> PetalStorm {
         ..PetalLook::default()
     };
     builder
-        .add_kind(&spec(Preset::petal(), Color::srgb(1.0, 0.45, 0.6), 1, striped))
+        .add_kind(&spec(
+            Preset::petal(),
+            Color::srgb(1.0, 0.45, 0.6),
+            1,
+            striped,
+        ))
         .expect("petal kind");
     builder
-        .add_kind(&spec(Preset::leaf(), Color::srgb(0.3, 0.6, 0.2), 9, glowing))
+        .add_kind(&spec(
+            Preset::leaf(),
+            Color::srgb(0.3, 0.6, 0.2),
+            9,
+            glowing,
+        ))
         .expect("leaf kind");
     builder
         .wind(Wind::Uniform {

@@ -159,8 +159,7 @@ fn bursts_and_kills_arrive_as_messages() {
         .nearest_airborne(Vec3::new(0.0, 3.0, 0.0), 2.0)
         .expect("finite query")
         .expect("a petal near the release point");
-    app.world_mut()
-        .write_message(KillPetal::immediate(slot));
+    app.world_mut().write_message(KillPetal::immediate(slot));
     run(&mut app, 1);
     let storm = storm_of(&app);
     assert_eq!(storm.alive(), 119);
@@ -301,12 +300,12 @@ fn an_emitter_spawned_on_a_cart_releases_from_its_first_frame() {
         ))
         .id();
     app.world_mut().spawn((
-            freefall_bevy::PetalCollider::Cuboid {
-                half_extents: Vec3::new(0.5, 0.02, 0.5),
-            },
-            Transform::from_xyz(0.0, 1.0, 0.0),
-            ChildOf(cart),
-        ));
+        freefall_bevy::PetalCollider::Cuboid {
+            half_extents: Vec3::new(0.5, 0.02, 0.5),
+        },
+        Transform::from_xyz(0.0, 1.0, 0.0),
+        ChildOf(cart),
+    ));
     run(&mut app, 1);
     let storm = storm_of(&app);
     assert!(failures(&app).is_empty(), "{:?}", failures(&app));
@@ -318,7 +317,10 @@ fn an_emitter_spawned_on_a_cart_releases_from_its_first_frame() {
         4.0, 1.5, -2.0,
     ));
     // The table's top is 2 cm above its centre at (4, 1.5, −2), not at the origin.
-    assert!((centre + 0.02).abs() < 1e-5, "table centre at distance {centre}");
+    assert!(
+        (centre + 0.02).abs() < 1e-5,
+        "table centre at distance {centre}"
+    );
     // Petals released in the first step, at the cart's tree, 3 m up.
     let released: Vec<Vec3> = storm
         .phases()

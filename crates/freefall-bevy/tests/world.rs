@@ -520,7 +520,10 @@ fn catches_in_one_frame_get_different_petals_and_resting_ones_are_found() {
     assert!(storm.kill(first, Removal::Immediate).unwrap());
     let (second, _) = storm.nearest_airborne(net, 10.0).unwrap().expect("another");
     assert_ne!(first, second);
-    assert!(!storm.kill(first, Removal::Immediate).unwrap(), "killed twice");
+    assert!(
+        !storm.kill(first, Removal::Immediate).unwrap(),
+        "killed twice"
+    );
     // Within a radius: resting and falling petals alike, exactly those inside it.
     let centre = Vec3::new(0.0, 0.8, 0.0);
     let found: Vec<_> = storm.petals_within(centre, 1.5).collect();

@@ -6,7 +6,6 @@ use bevy::app::{App, PostUpdate};
 use bevy::camera::visibility::Visibility;
 use bevy::ecs::component::Component;
 use bevy::ecs::reflect::ReflectComponent;
-use bevy::reflect::Reflect;
 use bevy::ecs::schedule::common_conditions::resource_exists;
 use bevy::ecs::schedule::IntoScheduleConfigs;
 use bevy::ecs::system::{Commands, Local, Query, Res};
@@ -14,6 +13,7 @@ use bevy::light::NotShadowCaster;
 use bevy::math::Vec3;
 use bevy::mesh::Mesh3d;
 use bevy::pbr::{MeshMaterial3d, StandardMaterial};
+use bevy::reflect::Reflect;
 use bevy::transform::components::Transform;
 use freefall::core::runtime::Instance;
 

@@ -9,7 +9,9 @@ use bevy::ecs::system::{Res, ResMut, SystemParamItem};
 use bevy::image::Image;
 use bevy::math::{Vec3, Vec4};
 use bevy::render::render_asset::RenderAssets;
-use bevy::render::render_phase::{PhaseItem, RenderCommand, RenderCommandResult, TrackedRenderPass};
+use bevy::render::render_phase::{
+    PhaseItem, RenderCommand, RenderCommandResult, TrackedRenderPass,
+};
 use bevy::render::render_resource::binding_types::{sampler, texture_2d, uniform_buffer};
 use bevy::render::render_resource::{
     BindGroup, BindGroupEntries, BindGroupLayoutDescriptor, BindGroupLayoutEntries, PipelineCache,
@@ -89,8 +91,7 @@ pub(super) fn prepare_petal_materials(
     fallback: Res<FallbackImage>,
     cache: Res<PipelineCache>,
     pipeline: Option<Res<super::PetalPipeline>>,
-    device: Res<RenderDevice>,
-    queue: Res<RenderQueue>,
+    (device, queue): (Res<RenderDevice>, Res<RenderQueue>),
     mut materials: ResMut<PetalMaterials>,
 ) {
     let Some(pipeline) = pipeline else {

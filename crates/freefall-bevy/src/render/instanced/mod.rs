@@ -325,8 +325,12 @@ fn extract_petals(storm: Extract<Option<Res<PetalStorm>>>, mut out: ResMut<Extra
         out.kinds.extend_from_slice(field.slot_kinds());
         out.drawn_scales
             .extend(storm.kinds().iter().map(|look| look.drawn_scale));
-        out.looks
-            .extend(storm.kinds().iter().map(|kind| ExtractedLook::of(&kind.look)));
+        out.looks.extend(
+            storm
+                .kinds()
+                .iter()
+                .map(|kind| ExtractedLook::of(&kind.look)),
+        );
     }
 }
 
