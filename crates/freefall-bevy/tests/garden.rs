@@ -25,8 +25,8 @@ mod render;
 use common::{collect_failures, failures};
 use game::{Garden, GardenAction, GardenPlugin};
 use render::{
-    assert_alike, capture, headless_app, logged_errors, petal_coverage, read_reference,
-    render_lock, spawn_camera, updating_references,
+    assert_reference, capture, headless_app, logged_errors, petal_coverage, render_lock,
+    spawn_camera,
 };
 
 fn storm_of(app: &App) -> &PetalStorm {
@@ -214,11 +214,5 @@ fn a_scripted_garden_session_shakes_blows_catches_pauses_and_rests_on_the_hills(
         "petals cover {:.2}% of the close-up",
         covered * 100.0
     );
-    let path = reference_path();
-    if updating_references() {
-        close_up.save(&path).expect("write reference");
-        eprintln!("updated reference {}", path.display());
-        return;
-    }
-    assert_alike("garden_closeup", &close_up, &read_reference(&path));
+    assert_reference("garden_closeup", &close_up, &reference_path());
 }

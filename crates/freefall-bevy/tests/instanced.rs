@@ -19,6 +19,7 @@ mod render;
 use render::{
     assert_alike, capture, compare, is_petal_or_leaf, logged_errors, petal_coverage,
     read_reference, reference_path, render_app, render_app_with, render_lock, storm_drawn_at,
+    storm_with_looks,
 };
 
 /// Frames of storm before the capture (4 s: petals in the air and on the ground).
@@ -231,17 +232,8 @@ fn half_black_image() -> Image {
 
 /// The seed-7 storm with its own looks: the pink petals half black (a texture) and glossy,
 /// the leaves half metallic and glowing faintly red.
-fn storm_with_looks() -> PetalStorm {
-    use freefall_bevy::freefall::core::synthesis::Preset;
-    use freefall_bevy::{PetalKindSpec, PetalLook, StormBuilder, Wind};
-    let mut builder = StormBuilder::new(7);
-    let spec = |preset, color, seed, look| PetalKindSpec {
-        falls: 3,
-        release_height: 3.5,
-        seed,
-        look,
-        ..PetalKindSpec::new(preset, color)
-    };
+fn storm_with_own_looks() -> PetalStorm {
+    use freefall_bevy::PetalLook;
     let striped = PetalLook {
         base_color_texture: Some(HALF_BLACK),
         perceptual_roughness: 0.3,
@@ -252,28 +244,7 @@ fn storm_with_looks() -> PetalStorm {
         emissive: LinearRgba::rgb(0.4, 0.0, 0.0),
         ..PetalLook::default()
     };
-    builder
-        .add_kind(&spec(
-            Preset::petal(),
-            Color::srgb(1.0, 0.45, 0.6),
-            1,
-            striped,
-        ))
-        .expect("petal kind");
-    builder
-        .add_kind(&spec(
-            Preset::leaf(),
-            Color::srgb(0.3, 0.6, 0.2),
-            9,
-            glowing,
-        ))
-        .expect("leaf kind");
-    builder
-        .wind(Wind::Uniform {
-            velocity: Vec3::new(1.0, 0.0, 0.0),
-        })
-        .build()
-        .expect("storm")
+    storm_with_looks(7, 1.0, [striped, glowing])
 }
 
 #[test]
@@ -282,7 +253,7 @@ fn a_kinds_own_look_is_drawn_alike_in_both_modes() {
     let reference = read_reference(&reference_path());
     let frame = |rendering| {
         let (mut app, target, _tree) =
-            render_app_with(FreefallPlugin::rendered(rendering), storm_with_looks());
+            render_app_with(FreefallPlugin::rendered(rendering), storm_with_own_looks());
         app.world_mut()
             .resource_mut::<Assets<Image>>()
             .insert(&HALF_BLACK, half_black_image())

@@ -20,8 +20,8 @@ mod common;
 #[allow(dead_code)]
 mod render;
 use render::{
-    assert_alike, capture, petal_coverage, read_reference, render_app, render_lock,
-    updating_references,
+    assert_alike, assert_reference, capture, petal_coverage, read_reference, render_app,
+    render_lock,
 };
 
 /// Frames of storm before the capture (4 s: many petals on the ground).
@@ -74,13 +74,12 @@ fn resting_petals_are_drawn_whole_at_close_range_in_both_modes() {
         covered * 100.0
     );
     let path = reference_path();
-    if updating_references() {
-        entities.save(&path).expect("write reference");
-        eprintln!("updated reference {}", path.display());
-        return;
-    }
-    let reference = read_reference(&path);
+    assert_reference("resting_closeup_entities", &entities, &path);
+    // Against the entity frame's reference (the one just written, when updating).
     let instanced = close_up(PetalRendering::Instanced);
-    assert_alike("resting_closeup_entities", &entities, &reference);
-    assert_alike("resting_closeup_instanced", &instanced, &reference);
+    assert_alike(
+        "resting_closeup_instanced",
+        &instanced,
+        &read_reference(&path),
+    );
 }

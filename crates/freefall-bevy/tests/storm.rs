@@ -21,8 +21,8 @@ mod common;
 mod render;
 use common::{failures, simulation_app};
 use render::{
-    assert_alike, capture, compare, logged_errors, petal_coverage, read_reference, reference_path,
-    render_app, render_lock, storm, updating_references, NOTICEABLE_TOLERANCE, SIZE,
+    assert_reference, capture, compare, logged_errors, petal_coverage, reference_path, render_app,
+    render_lock, storm, NOTICEABLE_TOLERANCE, SIZE,
 };
 
 fn run(app: &mut App, frames: usize) {
@@ -393,13 +393,7 @@ fn headless_storm_renders_the_reference_frame_and_its_petals_land() {
         covered * 100.0
     );
 
-    let path = reference_path();
-    if updating_references() {
-        actual.save(&path).expect("write reference");
-        eprintln!("updated reference {}", path.display());
-        return;
-    }
-    assert_alike("storm_seed7", &actual, &read_reference(&path));
+    assert_reference("storm_seed7", &actual, &reference_path());
     // The tolerance is not vacuous: the bare sky differs from the frame.
     let sky = image::RgbaImage::from_pixel(SIZE.0, SIZE.1, *actual.get_pixel(0, 0));
     let (_, sky_noticeable, _) = compare(&actual, &sky);

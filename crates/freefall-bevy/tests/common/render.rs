@@ -26,7 +26,7 @@ use bevy::time::TimeUpdateStrategy;
 use bevy::window::ExitCondition;
 use bevy::winit::WinitPlugin;
 use freefall_bevy::freefall::core::synthesis::Preset;
-use freefall_bevy::{FreefallPlugin, PetalKindSpec, PetalStorm, StormBuilder, Wind};
+use freefall_bevy::{FreefallPlugin, PetalKindSpec, PetalLook, PetalStorm, StormBuilder, Wind};
 
 use crate::common::FRAME;
 
@@ -47,19 +47,34 @@ pub fn storm(seed: u64) -> PetalStorm {
 
 /// [`storm`] with both kinds drawn `drawn_scale` times their size.
 pub fn storm_drawn_at(seed: u64, drawn_scale: f32) -> PetalStorm {
+    storm_with_looks(
+        seed,
+        drawn_scale,
+        [PetalLook::default(), PetalLook::default()],
+    )
+}
+
+/// [`storm_drawn_at`] with the petals' and the leaves' own looks.
+pub fn storm_with_looks(seed: u64, drawn_scale: f32, [petal, leaf]: [PetalLook; 2]) -> PetalStorm {
     let mut builder = StormBuilder::new(seed);
-    let spec = |preset, color, seed| PetalKindSpec {
+    let spec = |preset, color, seed, look| PetalKindSpec {
         falls: 3,
         release_height: 3.5,
         seed,
         drawn_scale,
+        look,
         ..PetalKindSpec::new(preset, color)
     };
     builder
-        .add_kind(&spec(Preset::petal(), Color::srgb(1.0, 0.45, 0.6), 1))
+        .add_kind(&spec(
+            Preset::petal(),
+            Color::srgb(1.0, 0.45, 0.6),
+            1,
+            petal,
+        ))
         .expect("petal kind");
     builder
-        .add_kind(&spec(Preset::leaf(), Color::srgb(0.3, 0.6, 0.2), 9))
+        .add_kind(&spec(Preset::leaf(), Color::srgb(0.3, 0.6, 0.2), 9, leaf))
         .expect("leaf kind");
     builder
         .wind(Wind::Uniform {
@@ -285,6 +300,17 @@ pub fn read_reference(path: &std::path::Path) -> image::RgbaImage {
             )
         })
         .to_rgba8()
+}
+
+/// With `FREEFALL_UPDATE_REFERENCE=1`, writes `actual` as the reference frame at `path`;
+/// otherwise [`assert_alike`] with it.
+pub fn assert_reference(name: &str, actual: &image::RgbaImage, path: &std::path::Path) {
+    if updating_references() {
+        actual.save(path).expect("write reference");
+        eprintln!("updated reference {}", path.display());
+    } else {
+        assert_alike(name, actual, &read_reference(path));
+    }
 }
 
 /// Panics, writing `{name}-actual.png`, `{name}-expected.png` and `{name}-difference.png`
