@@ -44,9 +44,11 @@ impl EmitterShape {
 }
 
 /// A petal emitter: spawn it on an entity with a `Transform` and the plugin adds it to the
-/// [`crate::PetalStorm`] (its slots are added to the field, its petals get entities), then
-/// moves its area with the entity's `GlobalTransform` every frame (the transform of the
-/// previous frame's propagation: one frame behind a parent that moves).
+/// [`crate::PetalStorm`] in the same frame (its slots are added to the field, its petals get
+/// entities; its pose then comes from its own and its parents' `Transform`s, as its
+/// `GlobalTransform` is not propagated yet), then moves its area with the entity's
+/// `GlobalTransform` every frame (the transform of the previous frame's propagation: one
+/// frame behind a parent that moves).
 ///
 /// Changing `spawn_rate`, `soft_cap` or raising `budget` takes effect at the next frame;
 /// `mix` and `size_jitter` are read when the emitter is added. Despawning the entity (or
