@@ -19,6 +19,7 @@ use freefall::db::Database;
 use crate::convert::{from_ff, to_ff, ToFreefall};
 use crate::emitter::{EmitterShape, PetalEmitter};
 use crate::error::StormError;
+use crate::look::PetalLook;
 use crate::wind::Wind;
 use crate::world::{PetalCollider, PetalGround};
 use bevy::transform::components::GlobalTransform;
@@ -47,10 +48,14 @@ pub struct PetalKindSpec {
     /// petal larger than 1 may dip into the ground or a collider it rests on where the
     /// surface curves within its size.
     pub drawn_scale: f32,
+    /// Its surface: a texture, roughness, metallic, reflectance, glow (default: the plain
+    /// look, [`PetalLook::default`]), in both rendering modes.
+    pub look: PetalLook,
 }
 
 impl PetalKindSpec {
-    /// A kind of `preset` in `color`: 12 falls from 6 m, seed 0, drawn at its true size.
+    /// A kind of `preset` in `color`: 12 falls from 6 m, seed 0, drawn at its true size with
+    /// the plain look.
     pub fn new(preset: Preset, color: Color) -> Self {
         PetalKindSpec {
             preset,
@@ -59,6 +64,7 @@ impl PetalKindSpec {
             release_height: 6.0,
             seed: 0,
             drawn_scale: 1.0,
+            look: PetalLook::default(),
         }
     }
 }
@@ -68,8 +74,8 @@ impl PetalKindSpec {
 pub struct StormBuilder {
     config: FieldConfig,
     motions: Option<MotionLibrary>,
-    /// Each kind's mesh outline and drawn scale.
-    outlines: Vec<(MeshOutline, f32)>,
+    /// Each kind's mesh outline, drawn scale and look.
+    outlines: Vec<(MeshOutline, f32, PetalLook)>,
     wind: Wind,
     ground: PetalGround,
 }
@@ -95,7 +101,7 @@ impl StormBuilder {
     ///
     /// # Errors
     /// [`StormError::InvalidParameter`] for a release height or a drawn scale that is not
-    /// finite and > 0, and the runtime's or synthesizer's errors ([`StormError::Runtime`]).
+    /// finite and > 0 or a look out of range ([`PetalLook`]'s fields), and the runtime's or synthesizer's errors ([`StormError::Runtime`]).
     pub fn add_kind(&mut self, spec: &PetalKindSpec) -> Result<PetalKindId, StormError> {
         if !(spec.release_height.is_finite() && spec.release_height > 0.0) {
             return Err(StormError::InvalidParameter {
@@ -111,6 +117,7 @@ impl StormBuilder {
                 expected: "finite and > 0 (1 draws the true size)",
             });
         }
+        spec.look.check()?;
         let synth = Synthesizer::new(Database::builtin().segment_set());
         let falls = SynthesizedFalls {
             tint: spec.color.to_linear().to_f32_array(),
@@ -124,8 +131,11 @@ impl StormBuilder {
             None => self.motions.insert(MotionLibrary::new(60.0)?),
         };
         let id = motions.add_synthesized(&synth, &spec.preset, &falls)?;
-        self.outlines
-            .push((MeshOutline::of(&spec.preset.body.shape()), spec.drawn_scale));
+        self.outlines.push((
+            MeshOutline::of(&spec.preset.body.shape()),
+            spec.drawn_scale,
+            spec.look.clone(),
+        ));
         Ok(id)
     }
 
@@ -189,11 +199,12 @@ impl StormBuilder {
                 .kinds()
                 .iter()
                 .zip(&self.outlines)
-                .map(|(k, &(outline, drawn_scale))| KindLook {
-                    outline,
+                .map(|(k, (outline, drawn_scale, look))| KindLook {
+                    outline: *outline,
                     aspect: k.aspect(),
-                    drawn_scale,
+                    drawn_scale: *drawn_scale,
                     color: Color::LinearRgba(bevy::color::LinearRgba::from_f32_array(k.tint)),
+                    look: look.clone(),
                 })
                 .collect(),
             motions: Some(motions),
@@ -203,14 +214,14 @@ impl StormBuilder {
             emitters: HashMap::new(),
             colliders: HashMap::new(),
             errors: 0,
-            last_error: None,
             resting: Vec::new(),
             locals: HashMap::new(),
         })
     }
 }
 
-/// How a kind is drawn: its mesh outline, width over length, size multiplier and colour.
+/// How a kind is drawn: its mesh outline, width over length, size multiplier, colour and
+/// surface.
 #[derive(Clone, Debug)]
 pub(crate) struct KindLook {
     pub(crate) outline: MeshOutline,
@@ -218,10 +229,21 @@ pub(crate) struct KindLook {
     /// [`PetalKindSpec::drawn_scale`].
     pub(crate) drawn_scale: f32,
     pub(crate) color: Color,
+    /// [`PetalKindSpec::look`].
+    pub(crate) look: PetalLook,
 }
 
 /// The petal storm of a scene: its kinds, its wind and its field of petals. Build one with
 /// [`StormBuilder`] and insert it as a resource; [`crate::FreefallPlugin`] steps it.
+///
+/// One storm per app, by design: a storm is one field, and one field already holds any
+/// number of emitters, kinds, colliders and local wind sources, stepped together on all
+/// cores in one pass. Two petal systems in one world would share the same ground, the same
+/// colliders and the same air, so they are one field; making them two would step,
+/// extract and draw each separately and split a scene's petals between queries
+/// (`nearest_airborne` in one storm would not see the other's). Places that really are
+/// apart (two levels, a split screen of two worlds) are apart in the field already when
+/// their emitters are; a second, unrelated world is a second `App`.
 #[derive(Resource)]
 pub struct PetalStorm {
     config: FieldConfig,
@@ -234,7 +256,6 @@ pub struct PetalStorm {
     emitters: HashMap<Entity, usize>,
     colliders: HashMap<Entity, ColliderHandle>,
     errors: u64,
-    last_error: Option<StormError>,
     /// Which slots were resting after the last step (to report new landings).
     resting: Vec<bool>,
     /// The [`crate::LocalWindSource`]s of the scene, blowing over `wind`.
@@ -491,15 +512,11 @@ impl PetalStorm {
         self.colliders.len()
     }
 
-    /// How many frames' bursts, kills or emitter changes were refused so far (each is also
-    /// logged as a warning).
+    /// How many of the plugin's operations (bursts, kills, emitter, collider and wind source
+    /// changes, steps) were refused so far; each is a [`crate::StormFailed`] message, with
+    /// its error, and a logged warning.
     pub fn error_count(&self) -> u64 {
         self.errors
-    }
-
-    /// The latest refused operation's error, taken (so the next call sees only newer ones).
-    pub fn take_error(&mut self) -> Option<StormError> {
-        self.last_error.take()
     }
 
     pub(crate) fn kinds(&self) -> &[KindLook] {
@@ -514,11 +531,11 @@ impl PetalStorm {
             .map_or(1.0, |look| look.drawn_scale)
     }
 
-    /// Records an error of a system (no system can return one to the game).
-    pub(crate) fn report(&mut self, error: StormError) {
+    /// Counts and logs an error of a system (the plugin also writes it as a
+    /// [`crate::StormFailed`] message: no system can return one to the game).
+    pub(crate) fn report(&mut self, error: &StormError) {
         bevy::log::warn!("freefall: {error}");
         self.errors += 1;
-        self.last_error = Some(error);
     }
 
     /// Adds (or creates the field with) the emitter of `entity` at world position `at`.
@@ -597,7 +614,7 @@ impl PetalStorm {
     ) -> Result<(), StormError> {
         let field = self.field.as_mut().ok_or(StormError::NoField)?;
         field.set_area(index, emitter.shape.area_at(at))?;
-        field.set_spawn_rate(index, emitter.rate)?;
+        field.set_spawn_rate(index, emitter.spawn_rate)?;
         field.set_soft_cap(index, emitter.soft_cap)?;
         let slots = field.emitter_slots(index)?.len();
         if emitter.budget > slots {
@@ -658,8 +675,8 @@ impl PetalStorm {
         Ok(field.burst(index, &b)?)
     }
 
-    /// Removes the petal of `slot`.
-    /// Removes the petal in `slot` now (faded out where it is with `fade`), and returns
+    /// Removes the petal in `slot` now (at once, or faded out where it is with
+    /// [`Removal::Fade`]), and returns
     /// whether there was a live one. Unlike a [`crate::KillPetal`] message, which the plugin
     /// applies in `PostUpdate`, the petal is gone for every query that follows in the same
     /// frame: two nets calling [`PetalStorm::nearest_airborne`] and then `kill` never catch
@@ -668,14 +685,9 @@ impl PetalStorm {
     /// # Errors
     /// [`StormError::NoField`] before the first emitter, [`StormError::Runtime`] for a slot
     /// the storm does not have.
-    pub fn kill(&mut self, slot: usize, fade: bool) -> Result<bool, StormError> {
+    pub fn kill(&mut self, slot: usize, removal: Removal) -> Result<bool, StormError> {
         let field = self.field.as_mut().ok_or(StormError::NoField)?;
-        let how = if fade {
-            Removal::Fade
-        } else {
-            Removal::Immediate
-        };
-        Ok(field.kill(slot, how)?)
+        Ok(field.kill(slot, removal)?)
     }
 
     /// The storm's state now, to [`PetalStorm::restore`] later (rollback netcode, replays,
