@@ -4,6 +4,7 @@ use freefall::core::runtime::RuntimeError;
 use freefall::core::synthesis::SynthesisError;
 use freefall::core::wind::WindError;
 use freefall::core::world::WorldError;
+use freefall::core::InvalidParameter;
 
 /// What can go wrong building or driving a [`crate::PetalStorm`].
 #[derive(Debug, thiserror::Error)]
@@ -22,16 +23,9 @@ pub enum StormError {
     /// A petal kind's falls could not be synthesized.
     #[error(transparent)]
     Synthesis(#[from] SynthesisError),
-    /// A number given in Bevy's types was out of range.
-    #[error("{name} = {value} is invalid: expected {expected}")]
-    InvalidParameter {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
+    /// A value given in Bevy's types was out of range (the core's one shape and message).
+    #[error(transparent)]
+    InvalidParameter(#[from] InvalidParameter),
     /// A [`crate::BurstPetals`] named an entity that has no registered [`crate::PetalEmitter`].
     #[error("entity {0} is not a petal emitter of the storm")]
     UnknownEmitter(bevy::ecs::entity::Entity),

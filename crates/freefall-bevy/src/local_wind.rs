@@ -77,7 +77,7 @@ impl LocalWindSource {
                 decay_time,
             } => {
                 let blast = Arc::new(RadialBlast::new(p, flux, core_radius, decay_time)?);
-                blast.trigger(time);
+                blast.trigger(time)?;
                 Placed::Blast(blast)
             }
             LocalWindSource::DustDevil {
@@ -115,18 +115,23 @@ impl LocalWindSource {
 impl Placed {
     /// Moves the source to `at`, `dt` seconds after its last position (a wake takes its
     /// velocity from the move).
-    pub(crate) fn follow(&mut self, at: Vec3, dt: f32) {
+    ///
+    /// # Errors
+    /// [`StormError::Wind`] (and the source stays where it was) for a position off the
+    /// world, or a wake moved so fast its wind would pass the core's speed bound.
+    pub(crate) fn follow(&mut self, at: Vec3, dt: f32) -> Result<(), StormError> {
         match self {
-            Placed::Blast(b) => b.set_position(to_ff(at)),
-            Placed::Devil(d) => d.set_position(to_ff(at)),
+            Placed::Blast(b) => b.set_position(to_ff(at))?,
+            Placed::Devil(d) => d.set_position(to_ff(at))?,
             Placed::Wake(w, last) => {
+                w.set_position(to_ff(at))?;
                 if dt > 0.0 {
-                    w.set_velocity(to_ff((at - *last) / dt));
+                    w.set_velocity(to_ff((at - *last) / dt))?;
                 }
-                w.set_position(to_ff(at));
                 *last = at;
             }
         }
+        Ok(())
     }
 }
 

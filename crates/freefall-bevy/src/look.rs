@@ -4,6 +4,7 @@
 use bevy::asset::Handle;
 use bevy::color::LinearRgba;
 use bevy::image::Image;
+use freefall::core::InvalidParameter;
 
 use crate::error::StormError;
 
@@ -79,11 +80,11 @@ impl PetalLook {
             ("reflectance", self.reflectance),
         ] {
             if !(0.0..=1.0).contains(&value) {
-                return Err(StormError::InvalidParameter {
+                return Err(StormError::from(InvalidParameter::new(
                     name,
-                    value: f64::from(value),
-                    expected: "between 0 and 1",
-                });
+                    value,
+                    "between 0 and 1",
+                )));
             }
         }
         let e = self.emissive;
@@ -91,11 +92,11 @@ impl PetalLook {
             .iter()
             .find(|c| !(c.is_finite() && **c >= 0.0))
         {
-            return Err(StormError::InvalidParameter {
-                name: "emissive",
-                value: f64::from(bad),
-                expected: "finite channels >= 0",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "emissive",
+                bad,
+                "finite channels >= 0",
+            )));
         }
         Ok(())
     }
@@ -109,7 +110,7 @@ mod tests {
     fn the_default_look_is_valid_and_out_of_range_parameters_are_refused() {
         assert!(PetalLook::default().check().is_ok());
         let refused = |look: PetalLook| match look.check() {
-            Err(StormError::InvalidParameter { name, .. }) => name,
+            Err(StormError::InvalidParameter(p)) => p.name,
             other => panic!("{other:?}"),
         };
         let plain = PetalLook::default;

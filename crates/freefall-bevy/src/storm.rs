@@ -1,5 +1,6 @@
 //! The storm resource: the petal kinds, the wind and (once an emitter exists) the field.
 
+use freefall::core::InvalidParameter;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -104,18 +105,18 @@ impl StormBuilder {
     /// finite and > 0 or a look out of range ([`PetalLook`]'s fields), and the runtime's or synthesizer's errors ([`StormError::Runtime`]).
     pub fn add_kind(&mut self, spec: &PetalKindSpec) -> Result<PetalKindId, StormError> {
         if !(spec.release_height.is_finite() && spec.release_height > 0.0) {
-            return Err(StormError::InvalidParameter {
-                name: "release_height",
-                value: f64::from(spec.release_height),
-                expected: "finite and > 0 m",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "release_height",
+                spec.release_height,
+                "finite and > 0 m",
+            )));
         }
         if !(spec.drawn_scale.is_finite() && spec.drawn_scale > 0.0) {
-            return Err(StormError::InvalidParameter {
-                name: "drawn_scale",
-                value: f64::from(spec.drawn_scale),
-                expected: "finite and > 0 (1 draws the true size)",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "drawn_scale",
+                spec.drawn_scale,
+                "finite and > 0 (1 draws the true size)",
+            )));
         }
         spec.look.check()?;
         let synth = Synthesizer::new(Database::builtin().segment_set());
@@ -185,11 +186,11 @@ impl StormBuilder {
             self.config.orientation_noise.reference_speed = wind.gust_rms;
         }
         let Some(motions) = self.motions else {
-            return Err(StormError::InvalidParameter {
-                name: "kinds",
-                value: 0.0,
-                expected: "at least one petal kind (StormBuilder::add_kind)",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "kinds",
+                0usize,
+                "at least one petal kind (StormBuilder::add_kind)",
+            )));
         };
         // The timings are checked now rather than at the first spawn.
         self.config.petal_lifetime(0.0)?;
@@ -454,7 +455,7 @@ impl PetalStorm {
         dt: f32,
     ) -> Result<(), StormError> {
         match self.locals.get_mut(&entity) {
-            Some(placed) if !changed => placed.follow(at, dt),
+            Some(placed) if !changed => placed.follow(at, dt)?,
             _ => {
                 let time = self.field.as_ref().map_or(0.0, PetalField::time);
                 let placed = source.place(at, time)?;
@@ -661,11 +662,11 @@ impl PetalStorm {
             .ok_or(StormError::UnknownEmitter(entity))?;
         let field = self.field.as_mut().ok_or(StormError::NoField)?;
         if !burst.velocity.is_finite() {
-            return Err(StormError::InvalidParameter {
-                name: "velocity",
-                value: f64::NAN,
-                expected: "a finite velocity, m/s",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "velocity",
+                burst.velocity,
+                "a finite velocity, m/s",
+            )));
         }
         let mut b = Burst::in_area(burst.shape.area_at(burst.center), burst.count)
             .with_velocity(to_ff(burst.velocity));

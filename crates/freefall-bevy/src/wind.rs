@@ -1,5 +1,6 @@
 //! The storm's wind, configured in Bevy's types.
 
+use freefall::core::InvalidParameter;
 use std::sync::Arc;
 
 use bevy::math::Vec3;
@@ -100,11 +101,11 @@ impl Wind {
             if v.is_finite() {
                 Ok(to_ff(v))
             } else {
-                Err(StormError::InvalidParameter {
+                Err(StormError::from(InvalidParameter::new(
                     name,
-                    value: f64::NAN,
-                    expected: "a finite velocity, m/s",
-                })
+                    v,
+                    "a finite velocity, m/s",
+                )))
             }
         };
         Ok(match self {
@@ -124,18 +125,18 @@ impl Wind {
                 wavelength,
             } => {
                 if !(amplitude.is_finite() && *amplitude >= 0.0) {
-                    return Err(StormError::InvalidParameter {
-                        name: "amplitude",
-                        value: f64::from(*amplitude),
-                        expected: "finite and >= 0",
-                    });
+                    return Err(StormError::from(InvalidParameter::new(
+                        "amplitude",
+                        *amplitude,
+                        "finite and >= 0",
+                    )));
                 }
                 if !(wavelength.is_finite() && *wavelength > 0.0) {
-                    return Err(StormError::InvalidParameter {
-                        name: "wavelength",
-                        value: f64::from(*wavelength),
-                        expected: "finite and > 0 m",
-                    });
+                    return Err(StormError::from(InvalidParameter::new(
+                        "wavelength",
+                        *wavelength,
+                        "finite and > 0 m",
+                    )));
                 }
                 BuiltWind {
                     source: Arc::new(SineGusts {
@@ -150,11 +151,11 @@ impl Wind {
             }
             Wind::Custom(custom) => {
                 if !(custom.gust_rms.is_finite() && custom.gust_rms >= 0.0) {
-                    return Err(StormError::InvalidParameter {
-                        name: "gust_rms",
-                        value: f64::from(custom.gust_rms),
-                        expected: "finite and >= 0 m/s",
-                    });
+                    return Err(StormError::from(InvalidParameter::new(
+                        "gust_rms",
+                        custom.gust_rms,
+                        "finite and >= 0 m/s",
+                    )));
                 }
                 BuiltWind {
                     source: custom.source.clone(),

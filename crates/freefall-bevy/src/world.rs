@@ -1,5 +1,6 @@
 //! The ground petals land on and the colliders they rest on, in Bevy's types.
 
+use freefall::core::InvalidParameter;
 use std::sync::Arc;
 
 use bevy::asset::RenderAssetUsages;
@@ -136,18 +137,18 @@ impl PetalGround {
             ..
         } = self
         else {
-            return Err(StormError::InvalidParameter {
-                name: "ground",
-                value: f64::NAN,
-                expected: "a PetalGround::Heightfield (PetalGround::mesh_over draws a plane)",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "ground",
+                "not a heightfield",
+                "a PetalGround::Heightfield (PetalGround::mesh_over draws a plane)",
+            )));
         };
         if subdivisions == 0 {
-            return Err(StormError::InvalidParameter {
-                name: "subdivisions",
-                value: 0.0,
-                expected: "at least 1 square per grid cell",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "subdivisions",
+                subdivisions,
+                "at least 1 square per grid cell",
+            )));
         }
         let cells = |n: usize| {
             u32::try_from(n - 1)
@@ -191,18 +192,18 @@ impl PetalGround {
     pub fn mesh_over(&self, min: Vec2, max: Vec2, cells: UVec2) -> Result<Mesh, StormError> {
         let ground = self.build()?;
         if !(min.is_finite() && max.is_finite() && min.cmplt(max).all()) {
-            return Err(StormError::InvalidParameter {
-                name: "max",
-                value: f64::from((max - min).min_element()),
-                expected: "a finite rectangle with min < max on both axes",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "max",
+                (max - min).min_element(),
+                "a finite rectangle with min < max on both axes",
+            )));
         }
         if cells.min_element() == 0 {
-            return Err(StormError::InvalidParameter {
-                name: "cells",
-                value: f64::from(cells.min_element()),
-                expected: "at least one cell along x and along z",
-            });
+            return Err(StormError::from(InvalidParameter::new(
+                "cells",
+                cells.min_element(),
+                "at least one cell along x and along z",
+            )));
         }
         grid_mesh(ground.as_ref(), min, max, cells, None, self)
     }
@@ -274,11 +275,11 @@ impl Grid {
 }
 
 fn too_many_vertices(value: f64) -> StormError {
-    StormError::InvalidParameter {
-        name: "cells",
+    StormError::from(InvalidParameter::new(
+        "cells",
         value,
-        expected: "at most 2^32 mesh vertices",
-    }
+        "at most 2^32 mesh vertices",
+    ))
 }
 
 /// The mesh of `ground` over `min`..`max` in `cells` squares (see [`PetalGround::mesh`]).

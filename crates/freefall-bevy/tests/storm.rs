@@ -59,7 +59,7 @@ fn the_readme_program_is_the_minimal_example() {
 fn a_storm_without_kinds_is_an_error() {
     assert!(matches!(
         StormBuilder::new(0).build(),
-        Err(StormError::InvalidParameter { name: "kinds", .. })
+        Err(StormError::InvalidParameter(ref p)) if p.name == "kinds"
     ));
 }
 
@@ -89,10 +89,7 @@ fn a_custom_body_is_a_kind_and_bad_heights_are_refused() {
     };
     assert!(matches!(
         builder.add_kind(&bad),
-        Err(StormError::InvalidParameter {
-            name: "release_height",
-            ..
-        })
+        Err(StormError::InvalidParameter(ref p)) if p.name == "release_height"
     ));
     // A drawn size multiplier must be finite and positive; the message says what it is.
     for drawn_scale in [0.0, -2.0, f32::NAN, f32::INFINITY] {
@@ -104,10 +101,7 @@ fn a_custom_body_is_a_kind_and_bad_heights_are_refused() {
         assert!(
             matches!(
                 error,
-                StormError::InvalidParameter {
-                    name: "drawn_scale",
-                    ..
-                }
+                StormError::InvalidParameter(ref p) if p.name == "drawn_scale"
             ),
             "{error:?}"
         );

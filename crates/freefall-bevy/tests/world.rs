@@ -417,11 +417,11 @@ fn the_heightfield_mesh_lies_on_the_ground_petals_land_on() {
     // A plane has no extent of its own; over a rectangle any ground draws.
     assert!(matches!(
         PetalGround::Flat { height: 1.0 }.mesh(1),
-        Err(StormError::InvalidParameter { .. })
+        Err(StormError::InvalidParameter(_))
     ));
     assert!(matches!(
         ground.mesh(0),
-        Err(StormError::InvalidParameter { .. })
+        Err(StormError::InvalidParameter(_))
     ));
     let slope = PetalGround::Sloped {
         point: Vec3::new(0.0, 1.0, 0.0),
@@ -755,10 +755,7 @@ fn a_wake_follows_its_moving_entity_and_a_bad_custom_wind_is_refused() {
     };
     assert!(matches!(
         builder().wind(Wind::Custom(bad)).build(),
-        Err(StormError::InvalidParameter {
-            name: "gust_rms",
-            ..
-        })
+        Err(StormError::InvalidParameter(ref p)) if p.name == "gust_rms"
     ));
     let mut app = simulation_app(builder().build().expect("storm"));
     app.world_mut().spawn((
