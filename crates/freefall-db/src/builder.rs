@@ -14,7 +14,7 @@ use crate::database::Database;
 use crate::error::BuildError;
 use crate::format::{Header, Metadata};
 use crate::kmeans::kmeans;
-use crate::orientation_reference::References;
+use crate::orientation_reference::{References, VerticalSwing};
 
 /// Parameters of a database build.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,10 +116,15 @@ impl RawSegment {
 /// numbers of left and right segments. All normalised as `freefall_core::segment_set`
 /// fixes: time in 1/Ω, lengths in the horizontal amplitude, starting at the origin.
 ///
-/// - **Fluttering** (eq 3.3 with A_x = Ω = 1): one glide between consecutive turning
-///   points, Ωt from π/2 to 3π/2 (glide right, towards +x) or 3π/2 to 5π/2 (glide left). The
-///   sweep is a grid over a = A_y/A_x ∈ [0.1, 0.8] and u = U/A_x ∈ [0.1, 0.6], which covers
-///   the ratios of the thesis's Fig 3.6 (A_y/A_x = 0.20 … 0.56, U/A_x = 0.19 … 0.45).
+/// - **Fluttering** (eq 3.3's horizontal motion with A_x = Ω = 1): one glide between
+///   consecutive turning points, Ωt from π/2 to 3π/2 (glide right, towards +x) or 3π/2 to
+///   5π/2 (glide left), descending u π with u = U/A_x ∈ [0.1, 0.6] (which covers the thesis's
+///   Fig 3.6, U/A_x = 0.19 … 0.45). The vertical motion about that mean is the APW model's
+///   (the references' [`VerticalSwing`], swept across their I* = 0.3–1.1), not eq 3.3's
+///   `A_y sin 2Ωt`: eq 3.3 puts the extremes of the vertical speed a quarter glide from the
+///   turning points and leaves their size free, while the model climbs before each turning
+///   point (Pesavento & Wang 2004), with a swing 1.8–2.1 times its mean descent
+///   (`docs/physics.md#eq-3-3`).
 /// - **Chaotic**: the same glides over a wider, seeded-jittered grid (a ∈ [0.4, 1.2],
 ///   u ∈ [0.2, 0.9]) with pitch swings amplified to near vertical, and every third pair
 ///   flipping over (half a turn) during the glide — the mix of glides and tumbles that the
@@ -208,10 +213,12 @@ pub fn build_database_with_progress(
                     raw.push(turning(regime, Glide::Left, 0.0, 1.0, u, 0.0, fps)?);
                 }
                 Regime::Fluttering => {
-                    let a = lerp(0.1, 0.8, g1);
+                    let vertical = Vertical::Model(refs.swing_at(g1));
                     let u = lerp(0.1, 0.6, g2);
                     for glide in [Glide::Left, Glide::Right] {
-                        raw.push(glide_segment(regime, glide, a, u, &refs, 1.0, false, fps)?);
+                        raw.push(glide_segment(
+                            regime, glide, vertical, u, &refs, 1.0, false, fps,
+                        )?);
                     }
                 }
                 Regime::Chaotic => {
@@ -220,7 +227,16 @@ pub fn build_database_with_progress(
                     let u = lerp(0.2, 0.9, g2) * jitter();
                     let flip = i % 3 == 2;
                     for glide in [Glide::Left, Glide::Right] {
-                        raw.push(glide_segment(regime, glide, a, u, &refs, 1.4, flip, fps)?);
+                        raw.push(glide_segment(
+                            regime,
+                            glide,
+                            Vertical::Harmonic(a),
+                            u,
+                            &refs,
+                            1.4,
+                            flip,
+                            fps,
+                        )?);
                     }
                 }
                 Regime::Tumbling => {
@@ -282,18 +298,31 @@ fn model_err(e: impl std::fmt::Display) -> BuildError {
     BuildError::Model(e.to_string())
 }
 
+/// The vertical motion of a glide segment.
+#[derive(Clone, Copy, Debug)]
+enum Vertical {
+    /// Eq 3.3's `A_y` over `A_x`: `ẏ = −u + a sin 2Ωt`.
+    Harmonic(f64),
+    /// The APW model's glide: `ẏ = −u (1 + A sin(2τ + δ))` over the glide's `τ ∈ [0, π]`.
+    Model(VerticalSwing),
+}
+
 /// A planar glide of eq 3.3 between consecutive turning points.
 #[allow(clippy::too_many_arguments)]
 fn glide_segment(
     regime: Regime,
     glide: Glide,
-    a: f64,
+    vertical: Vertical,
     u: f64,
     refs: &References,
     peak_pitch: f64,
     flip: bool,
     fps: f64,
 ) -> Result<RawSegment, BuildError> {
+    let a = match vertical {
+        Vertical::Harmonic(a) => a,
+        Vertical::Model(_) => 0.0,
+    };
     let model = PlanarHarmonic::new(1.0, a, u, 1.0).map_err(model_err)?;
     let t0 = match glide {
         Glide::Right => PI / 2.0,
@@ -301,7 +330,15 @@ fn glide_segment(
     };
     let start = DVec3::from(model.position(t0));
     let positions: Vec<DVec3> = frame_times(PI, fps)
-        .map(|t| DVec3::from(model.position(t0 + t)) - start)
+        .map(|t| {
+            let mut p = DVec3::from(model.position(t0 + t)) - start;
+            if let Vertical::Model(s) = vertical {
+                // ∫ −u (1 + A sin(2τ + δ)) dτ from 0: the mean descent u π over the glide is
+                // eq 3.3's, the oscillation about it the model's.
+                p.y = -u * t + 0.5 * u * s.amplitude * ((2.0 * t + s.phase).cos() - s.phase.cos());
+            }
+            p
+        })
         .collect();
     let end = positions[positions.len() - 1];
     let phi = (-end.y).atan2(end.x.abs());

@@ -103,11 +103,29 @@ impl PitchProfile {
     }
 }
 
+/// The vertical motion of a reference glide: its vertical velocity over the glide, from one
+/// turning point (s = 0) to the next (s = 1), fitted by its mean and the harmonic at twice
+/// the swing frequency, `v_y(s) = v̄ (1 + amplitude · sin(2π s + phase))` with `v̄ < 0`.
+/// Where `amplitude · sin(..) < −1` the plate climbs: Pesavento & Wang (2004) saw it rise
+/// near the end of each swing, and the APW model's glides do (at I* = 0.3 it climbs at up
+/// to 0.16 U at about two thirds of the glide).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VerticalSwing {
+    /// The model's I* the glide was integrated at.
+    pub inertia: f64,
+    /// Size of the twice-per-glide oscillation of the vertical velocity over its mean.
+    pub amplitude: f64,
+    /// Its phase at the start turning point, rad.
+    pub phase: f64,
+}
+
 /// The orientation references of a build.
 #[derive(Clone, Debug)]
 pub struct References {
     /// Reference glides, sorted by descent angle (ascending).
     pub glides: Vec<PitchProfile>,
+    /// The vertical motion of the same glides, sorted by I* (ascending).
+    pub swings: Vec<VerticalSwing>,
     /// One tumbling revolution for a +x drift: θ from 0 to ±2π against time fraction.
     pub tumble: PitchProfile,
     /// Where they came from (stored in the database metadata).
@@ -137,20 +155,23 @@ impl References {
     /// Solves the APW model and extracts the references (falls back per reference).
     pub fn from_ode() -> References {
         let mut glides: Vec<PitchProfile> = Vec::new();
+        let mut swings: Vec<VerticalSwing> = Vec::new();
         let mut used = Vec::new();
         for &inertia in &GLIDE_INERTIAS {
-            if let Some(g) = Apw::new(inertia)
+            if let Some((g, swing)) = Apw::new(inertia)
                 .ok()
                 .and_then(|m| simulate(&m, PlanarState::at_rest(0.3), DT, DURATION).ok())
                 .and_then(|s| glide_reference(&s))
             {
                 glides.push(g);
+                swings.push(VerticalSwing { inertia, ..swing });
                 used.push(format!("{inertia}"));
             }
         }
         let mut source = if used.is_empty() {
             glides.push(analytic_glide());
-            "analytic glide pitch -0.6 cos(pi s)".to_string()
+            swings.push(ANALYTIC_SWING);
+            "analytic glide pitch -0.6 cos(pi s), vertical swing 1.9 sin(2 pi s + 0.8)".to_string()
         } else {
             format!("APW 2005 glides at I* = {}", used.join(", "))
         };
@@ -174,8 +195,25 @@ impl References {
         };
         References {
             glides,
+            swings,
             tumble,
             source,
+        }
+    }
+
+    /// The vertical swing a fraction `f` ∈ [0, 1] of the way through the references' I*
+    /// range (linear between neighbouring references), so that a sweep over `f` spans the
+    /// model's glides.
+    pub fn swing_at(&self, f: f64) -> VerticalSwing {
+        let n = self.swings.len();
+        let x = f.clamp(0.0, 1.0) * (n - 1) as f64;
+        let k = (x.floor() as usize).min(n.saturating_sub(2));
+        let (lo, hi) = (self.swings[k], self.swings[(k + 1).min(n - 1)]);
+        let w = x - k as f64;
+        VerticalSwing {
+            inertia: lo.inertia + w * (hi.inertia - lo.inertia),
+            amplitude: lo.amplitude + w * (hi.amplitude - lo.amplitude),
+            phase: lo.phase + w * (hi.phase - lo.phase),
         }
     }
 
@@ -198,10 +236,10 @@ fn alike(a: f64, b: f64) -> bool {
     (a - b).abs() <= PERIODIC_TOLERANCE * a.abs().max(b.abs())
 }
 
-/// One +x half-period of a fluttering solution, from the second half of the run; `None`
-/// unless the flutter is periodic and symmetric (the glides to either side mirror each
-/// other and two consecutive periods agree).
-fn glide_reference(s: &[PlanarSample]) -> Option<PitchProfile> {
+/// One +x half-period of a fluttering solution, from the second half of the run, and its
+/// vertical swing; `None` unless the flutter is periodic and symmetric (the glides to either
+/// side mirror each other and two consecutive periods agree).
+fn glide_reference(s: &[PlanarSample]) -> Option<(PitchProfile, VerticalSwing)> {
     let late = &s[s.len() / 2..];
     let range = late
         .iter()
@@ -241,8 +279,43 @@ fn glide_reference(s: &[PlanarSample]) -> Option<PitchProfile> {
     let part = &late[i0..=i1];
     let param = part.iter().map(|p| (p.x - x0) / dx).collect();
     let theta = part.iter().map(|p| fold_half_turn(p.theta)).collect();
-    PitchProfile::new(param, theta, (-dy).atan2(dx))
+    let pitch = PitchProfile::new(param, theta, (-dy).atan2(dx))?;
+    Some((pitch, vertical_swing(&late[i0..i1])?))
 }
+
+/// The [`VerticalSwing`] of one glide's evenly spaced samples (the end turning point left
+/// out, so the samples cover one period of the 2π s harmonic once).
+fn vertical_swing(glide: &[PlanarSample]) -> Option<VerticalSwing> {
+    let n = glide.len() as f64;
+    let mean = glide.iter().map(|p| p.v).sum::<f64>() / n;
+    if mean.is_nan() || mean >= 0.0 || glide.len() < 16 {
+        return None;
+    }
+    let (t0, span) = (glide[0].t, glide[glide.len() - 1].t - glide[0].t);
+    let period = span * n / (n - 1.0);
+    // v/v̄ − 1 = A sin(2π s + δ) = A cos δ · sin 2π s + A sin δ · cos 2π s.
+    let (mut sin, mut cos) = (0.0, 0.0);
+    for p in glide {
+        let phase = std::f64::consts::TAU * (p.t - t0) / period;
+        let r = p.v / mean - 1.0;
+        sin += r * phase.sin();
+        cos += r * phase.cos();
+    }
+    let (sin, cos) = (2.0 * sin / n, 2.0 * cos / n);
+    Some(VerticalSwing {
+        inertia: 0.0,
+        amplitude: sin.hypot(cos),
+        phase: cos.atan2(sin),
+    })
+}
+
+/// The stand-in vertical swing when the model yields no glide: the fit of the APW glide at
+/// I* = 0.3 rounded (amplitude 1.9, phase 0.8 rad).
+const ANALYTIC_SWING: VerticalSwing = VerticalSwing {
+    inertia: 0.3,
+    amplitude: 1.9,
+    phase: 0.8,
+};
 
 /// One revolution of a tumbling solution for a +x drift, starting flat; `None` unless the
 /// tumble is periodic: the angle turns one way throughout, and the revolution after it
@@ -368,5 +441,24 @@ mod tests {
         assert!(tumble_reference(&apw(2.0, TUMBLE_DURATION)).is_none());
         assert!(glide_reference(&apw(0.3, DURATION)).is_some());
         assert!(tumble_reference(&apw(1.35, TUMBLE_DURATION)).is_some());
+    }
+
+    /// Pesavento & Wang (2004) saw a fluttering plate climb near the end of each swing; the
+    /// APW model's glides do too (at I* = 0.3 up to +0.16 U, at about two thirds of the
+    /// glide). Every reference's fitted vertical swing must climb (amplitude above 1) and
+    /// climb fastest in the second half of the glide, before the next turning point.
+    #[test]
+    fn every_reference_glide_climbs_before_its_turning_point() {
+        let r = References::from_ode();
+        assert_eq!(r.swings.len(), GLIDE_INERTIAS.len());
+        for s in &r.swings {
+            assert!(s.amplitude > 1.0, "I* {}: {s:?}", s.inertia);
+            // v/v̄ is least where sin(2π s + δ) = −1.
+            let climb = (0.75 - s.phase / std::f64::consts::TAU).rem_euclid(1.0);
+            assert!((0.5..0.85).contains(&climb), "I* {}: climbs at {climb}", s.inertia);
+        }
+        // The sweep spans the references and interpolates between them.
+        assert_eq!(r.swing_at(0.0), r.swings[0]);
+        assert_eq!(r.swing_at(1.0), r.swings[r.swings.len() - 1]);
     }
 }
