@@ -455,7 +455,11 @@ mod tests {
             assert!(s.amplitude > 1.0, "I* {}: {s:?}", s.inertia);
             // v/v̄ is least where sin(2π s + δ) = −1.
             let climb = (0.75 - s.phase / std::f64::consts::TAU).rem_euclid(1.0);
-            assert!((0.5..0.85).contains(&climb), "I* {}: climbs at {climb}", s.inertia);
+            assert!(
+                (0.5..0.85).contains(&climb),
+                "I* {}: climbs at {climb}",
+                s.inertia
+            );
         }
         // The sweep spans the references and interpolates between them.
         assert_eq!(r.swing_at(0.0), r.swings[0]);

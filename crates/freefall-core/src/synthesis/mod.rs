@@ -11,6 +11,8 @@
 //!   of each motion (§4.4.1): swings and circles from the APW model's fluttering, drifts from
 //!   the landing-distance Gaussians of Fig 4.5 ([`LANDING_CLASSES`], [`landing_distance_cdf`])
 //!   of the fall's Table 4.1 class ([`landing_classes`]).
+//! - [`piece_descent_speeds`], [`model_descent`]: how fast each piece of a fall descends, in
+//!   the APW model's proportions about the fall's mean, eq 2.15's U.
 //! - [`RotationPattern`], [`choose_pattern`]: rotation patterns A–F (§4.4.2, Fig 4.6).
 //! - [`BLEND_FRACTION`]: C0/C1 splicing of segments by the motion graph (§4.3, eqs 4.8–4.9).
 //! - [`Trajectory`]: the result, cheap to sample per frame.
@@ -22,6 +24,7 @@
 //! `cargo doc --document-private-items` renders them.
 
 mod amplitude;
+mod descent_speeds;
 mod error;
 mod fall_params;
 mod landing_distances;
@@ -42,6 +45,10 @@ pub use amplitude::{
     APW_TUMBLING_PERIOD, CHAOTIC_PEAK_SPEED, DEVIATION_COEFFICIENT, DISK_STROUHAL,
     DISK_TUMBLING_GLIDE, MAX_TURN_RATE, ORBIT_SPEED_RATIO, TUMBLING_D1, TUMBLING_D2,
     TUMBLING_RATE_COEFFICIENT,
+};
+pub use descent_speeds::{
+    model_descent, piece_descent_speeds, APW_CHAOTIC_DESCENT, APW_FLUTTER_DESCENT,
+    APW_TUMBLING_DESCENT, BROADSIDE_DESCENT,
 };
 pub use error::{MarkovError, SynthesisError};
 pub use fall_params::{FallParams, MIN_MIX_SHARE};

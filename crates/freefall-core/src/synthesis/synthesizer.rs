@@ -11,7 +11,8 @@
 //! 4. Each piece is built from stored segments chosen by the search tree (glide side per
 //!    turning point) and by feature-vector direction, then placed in world space with the
 //!    real Ω and horizontal size of [`super::amplitude`] and the vertical scale that makes
-//!    the mean descent speed exactly U over every segment.
+//!    each segment descend at its piece's mean speed: the APW model's speed of that motion,
+//!    scaled so the whole fall descends at U on average ([`super::descent_speeds`]).
 //! 5. The motion graph blends every joint (C0/C1); the poses are sampled at a fixed rate
 //!    until the body reaches y = 0, and the rotation is faded to lying flat over the last
 //!    moment before touchdown.
@@ -44,6 +45,7 @@ use glam::{DVec3, Quat, Vec3};
 use rand::{Rng, RngExt};
 
 use super::amplitude::{self, Extent};
+use super::descent_speeds::piece_descent_speeds;
 use super::error::SynthesisError;
 use super::fall_params::FallParams;
 use super::landing_distances::{ClassGaussian, LANDING_CLASSES};
@@ -275,6 +277,13 @@ impl<'a> Synthesizer<'a> {
         // (`sequence_class`); every piece spends it as its drift.
         let class = pick_class(&landing_classes(&sequence), &mut rng);
         let b_i = positive_normal(class.b / 100.0, class.sigma() / 100.0, &mut rng);
+        let speeds = piece_descent_speeds(
+            &sequence,
+            &targets,
+            release.height,
+            params.descent_speed,
+            params.apw_inertia,
+        );
         'pieces: for (j, &regime) in sequence.iter().enumerate() {
             let scale = amplitude::motion_scale(regime, params, b_i);
             let reseat = if j == 0 {
@@ -316,7 +325,8 @@ impl<'a> Synthesizer<'a> {
                     );
                 }
                 first_segment = false;
-                let placement = self.place(regime, &scale, reseat, params, &cursor, &mut rng)?;
+                let placement =
+                    self.place(regime, &scale, reseat, params, speeds[j], &cursor, &mut rng)?;
                 let (end_pos, end_rot) = placement.raw_pose(&self.segments, placement.end());
                 let v = placement.end_velocity(&self.segments);
                 let horizontal = Vec3::new(v.x, 0.0, v.z);
@@ -359,13 +369,16 @@ impl<'a> Synthesizer<'a> {
         Ok(self.sample(&graph, pieces, rate_budget))
     }
 
-    /// Chooses the next stored segment and places it after `cursor`.
+    /// Chooses the next stored segment and places it after `cursor`, descending at `descent`
+    /// m/s on average.
+    #[allow(clippy::too_many_arguments)]
     fn place<R: Rng + ?Sized>(
         &self,
         regime: Regime,
         scale: &amplitude::MotionScale,
         reseat: Quat,
         params: &FallParams,
+        descent: f64,
         cursor: &Cursor,
         rng: &mut R,
     ) -> Result<Placement, SynthesisError> {
@@ -376,10 +389,10 @@ impl<'a> Synthesizer<'a> {
         };
         // The wanted feature-vector direction in normalised units (x: glide, y: down).
         let wanted = match scale.extent {
-            // One glide spans 2 units across and descends U·π/Ω, i.e. π U / (Ω h) units.
+            // One glide spans 2 units across and descends v·π/Ω, i.e. π v / (Ω h) units.
             Extent::Swing { half_width, .. } => Some(Vec3::new(
                 2.0 * sign,
-                -(std::f64::consts::PI * params.descent_speed / (scale.omega * half_width)) as f32,
+                -(std::f64::consts::PI * descent / (scale.omega * half_width)) as f32,
                 0.0,
             )),
             Extent::Drift { slope } if regime == Regime::Tumbling => {
@@ -408,7 +421,7 @@ impl<'a> Synthesizer<'a> {
         }
         let u = params.descent_speed;
         // No stored motion turns faster than MAX_TURN_RATE tumbling rates: a segment whose
-        // peak would is played slower (its mean descent stays U through s_v below).
+        // peak would is played slower (its mean descent stays `descent` through s_v below).
         let (peak_turn, peak_side) = self.segments.peak_rates(index).unwrap_or((0.0, 0.0));
         let tumbling_rate = amplitude::TUMBLING_RATE_COEFFICIENT * u / params.width;
         let omega = if peak_turn > 0.0 {
@@ -419,7 +432,7 @@ impl<'a> Synthesizer<'a> {
             scale.omega
         };
         let duration = f64::from(info.duration) / omega;
-        let s_v = (u * duration / f64::from(-v.y)) as f32;
+        let s_v = (descent * duration / f64::from(-v.y)) as f32;
         let v_h = Vec3::new(v.x, 0.0, v.z).length();
         let yaw_planar = Quat::from_rotation_y(cursor.heading);
         // The piece's centre drifts (Fig 4.5's deviation); a tumbling segment carries its
@@ -427,7 +440,7 @@ impl<'a> Synthesizer<'a> {
         let drift = match scale.extent {
             Extent::Drift { .. } if regime == Regime::Tumbling && v_h > 1e-4 => Vec3::ZERO,
             Extent::Drift { slope } | Extent::Swing { slope, .. } | Extent::Orbit { slope, .. } => {
-                cursor.drift_direction * (slope * u) as f32
+                cursor.drift_direction * (slope * descent) as f32
             }
         };
         let s_h = match scale.extent {
@@ -456,7 +469,7 @@ impl<'a> Synthesizer<'a> {
                 }
             }
             Extent::Drift { slope } if regime == Regime::Tumbling && v_h > 1e-4 => {
-                (slope * u * duration) as f32 / v_h
+                (slope * descent * duration) as f32 / v_h
             }
             Extent::Drift { .. } => {
                 // Steady descent: the stored segment's residual circle is kept as a wobble
@@ -807,7 +820,7 @@ mod tests {
             let (p, q) = t.pose(t.duration() + 1.0);
             assert_eq!(p.y, 0.0);
             assert!((q * Vec3::Y).y.abs() > 0.999, "not flat: {q:?}");
-            // Mean descent speed is U on every segment: duration ≈ h / U.
+            // A fall descends at U on average (its pieces share it out): duration ≈ h / U.
             let expected = 1.25 / 0.8;
             assert_close!(t.duration(), expected, rel = 0.1, "{}", t.duration());
         }
