@@ -48,24 +48,54 @@ fn shares_of(
     (time.map(|x| x / total), showing as f64 / falls as f64)
 }
 
-/// Of the fluttering pieces over seeds `1..=FALLS` from `height`, how many ever move
-/// upwards (a frame at 240 fps with v_y > 0), and how many there are.
-fn fluttering_pieces_that_rise(body: &Body, fluid: &Fluid, height: f64) -> (usize, usize) {
+/// Of the fluttering swings (turning point to turning point) over seeds `1..=FALLS` from
+/// `height`: how many climb (a frame at 240 fps with v_y > 0), how many of those climb
+/// fastest in the second half of the swing, before its turning point, and how many swings
+/// there are.
+fn fluttering_swings_that_climb(body: &Body, fluid: &Fluid, height: f64) -> (usize, usize, usize) {
     let synth = Synthesizer::new(Database::builtin().segment_set());
-    let (mut rising, mut pieces) = (0, 0);
+    let (mut climbing, mut late, mut swings) = (0, 0, 0);
     for seed in 1..=FALLS {
         let t = synth
             .synthesize(body, fluid, &Release::from_height(height), seed)
             .expect("synthesizes");
         let s = t.sample_at_fps(240.0).expect("samples");
         for piece in t.pieces().iter().filter(|p| p.regime == Regime::Fluttering) {
-            pieces += 1;
-            rising += usize::from(s.windows(2).any(|w| {
-                w[0].t >= piece.start && w[1].t <= piece.end && w[1].position.y > w[0].position.y
-            }));
+            let turns: Vec<f32> = std::iter::once(piece.start)
+                .chain(
+                    t.joints()
+                        .iter()
+                        .copied()
+                        .filter(|&j| j > piece.start && j < piece.end),
+                )
+                .chain(std::iter::once(piece.end))
+                .collect();
+            // Pieces start and end at turning points, but the ground cuts the last swing.
+            let whole = if piece.end >= t.duration() {
+                turns.len().saturating_sub(2)
+            } else {
+                turns.len() - 1
+            };
+            for w in turns.windows(2).take(whole) {
+                swings += 1;
+                let fastest_climb = s
+                    .windows(2)
+                    .filter(|f| f[0].t >= w[0] && f[1].t <= w[1])
+                    .map(|f| {
+                        (
+                            (f[1].position.y - f[0].position.y) / (f[1].t - f[0].t),
+                            f[0].t,
+                        )
+                    })
+                    .max_by(|a, b| a.0.total_cmp(&b.0));
+                if let Some((_, at)) = fastest_climb.filter(|c| c.0 > 0.0) {
+                    climbing += 1;
+                    late += usize::from(at > 0.5 * (w[0] + w[1]));
+                }
+            }
         }
     }
-    (rising, pieces)
+    (climbing, late, swings)
 }
 
 /// The glide angle from the vertical (degrees) of every tumbling piece over seeds
@@ -234,6 +264,25 @@ fn millimetre_disks_below_re_100_may_tumble() {
 }
 
 #[test]
+fn fluttering_strips_climb_before_most_turning_points() {
+    // Pesavento & Wang 2004 (Re ~ 10³): a fluttering plate rises near the end of each swing;
+    // the APW model at I* 0.3 climbs at up to +0.16 U about two thirds of the way through
+    // each glide. Belmonte's strip (a) flutters (Fr 0.37); before, none of its swings rose.
+    let (label, chord, mass, _) = BELMONTE[0];
+    let (climbing, late, swings) =
+        fluttering_swings_that_climb(&belmonte_strip(chord, mass), &WATER, 0.5);
+    assert!(swings >= 30, "{label}: {swings} whole swings");
+    assert!(
+        2 * climbing > swings,
+        "{label}: {climbing} of {swings} swings climb"
+    );
+    assert!(
+        2 * late > climbing,
+        "{label}: {late} of {climbing} climb late in the swing"
+    );
+}
+
+#[test]
 fn tumbling_thin_disks_glide_less_than_20_degrees_from_vertical() {
     // Tinklenberg et al. 2023; before the disk's own glide angle, a tumbling disk drifted at
     // the paper's 31° on average.
@@ -393,8 +442,8 @@ fn rows() -> Vec<Row> {
         model: format!("{speed:.3} m/s"),
         ratio: Some(speed / 0.784),
         agrees: (speed - 0.784).abs() <= 0.046,
-        note: "every synthesized motion descends at eq 2.15's U on average (0.783 m/s for \
-               this petal); the APW model descends slower when fluttering or tumbling",
+        note: "a fall descends at eq 2.15's U on average (0.783 m/s for this petal), its \
+               pieces faster or slower in the APW model's proportions",
     });
     let coin = Preset::coin();
     let (m, _) = shares(&coin.body, &coin.fluid, coin.height, Regime::Fluttering);
@@ -413,17 +462,50 @@ fn rows() -> Vec<Row> {
     // Pesavento & Wang 2004: a fluttering plate climbs at the end of each swing.
     let (label, chord, mass, _) = BELMONTE[0];
     let strip = belmonte_strip(chord, mass);
-    let (rising, swings) = fluttering_pieces_that_rise(&strip, &WATER, 0.5);
+    let (climbing, late, swings) = fluttering_swings_that_climb(&strip, &WATER, 0.5);
     rows.push(Row {
         experiment: format!("strip {label} in water: vertical motion while fluttering"),
         source: "Pesavento & Wang 2004; Andersen, Pesavento & Wang 2005",
         measured: "rises at the end of each swing (APW model at I* 0.3: v_y up to +0.16 U)"
             .to_string(),
-        model: format!("{rising} of {swings} fluttering pieces ever rise ({FALLS} falls)"),
+        model: format!(
+            "{climbing} of {swings} whole swings climb, {late} of them in their second half \
+             ({FALLS} falls)"
+        ),
         ratio: None,
-        agrees: 2 * rising > swings,
-        note: "every stored motion descends at U on average and a fluttering segment's \
-               vertical speed is not yet carried from the model",
+        agrees: 2 * climbing > swings && 2 * late > climbing,
+        note: "a fluttering segment's vertical motion about its mean is the APW model's glide \
+               (its mean and the harmonic at twice the swing frequency)",
+    });
+    let ratios = crate::kinematics::descent_speed_ratios();
+    let steady_flutter: Vec<f64> = ratios
+        .iter()
+        .filter(|r| r.0 == Regime::SteadyDescent && r.1 == Regime::Fluttering)
+        .map(|r| r.2)
+        .collect();
+    let within = ratios
+        .iter()
+        .filter(|r| (0.9 * r.3 .0..=1.1 * r.3 .1).contains(&r.2))
+        .count();
+    rows.push(Row {
+        experiment: "descent speed of each motion relative to the others in one fall (every \
+                     preset, 100 falls each)"
+            .to_string(),
+        source: "Andersen, Pesavento & Wang 2005 (the model, integrated here)",
+        measured: "flutter 0.21–0.42 U, tumbling 0.23–0.69 U, chaotic 0.41–0.45 U, steady \
+                   broadside 0.81 U: steady descent 1.9–3.9 × fluttering"
+            .to_string(),
+        model: format!(
+            "steady descent over fluttering: mean {:.2} × ({} falls); {within} of {} pairs \
+             of pieces within the model's range (±10 %)",
+            mean(&steady_flutter),
+            steady_flutter.len(),
+            ratios.len()
+        ),
+        ratio: None,
+        agrees: within == ratios.len() && !steady_flutter.is_empty(),
+        note: "the model's speeds are taken relative to each other; a fall keeps eq 2.15's U as \
+               its mean descent, the scale that matches measured falls (the petal's row)",
     });
     let st = crate::spin_rates::coin_strouhal_numbers();
     let median = st[st.len() / 2];

@@ -154,3 +154,69 @@ fn chaotic_pieces_move_sideways_no_faster_than_the_apw_model() {
         );
     }
 }
+
+/// The APW model's mean descent speed over U per motion, as ranges over the windows where
+/// the model shows that motion (integrated by this project, `docs/physics.md#descent-speeds`):
+/// fluttering 0.21–0.42 (I* 0.3–1.1), periodic tumbling 0.23–0.69 (I* 1.25–1.4), chaotic
+/// 0.41–0.45 (I* 2–2.5), steady broadside descent 0.81. Helix and spiral, which have no
+/// planar counterpart, grow out of the fluttering zigzag and take its range.
+fn model_descent_range(regime: Regime) -> (f64, f64) {
+    match regime {
+        Regime::SteadyDescent => (0.809, 0.809),
+        Regime::Fluttering | Regime::Helix | Regime::Spiral => (0.207, 0.415),
+        Regime::Tumbling => (0.233, 0.685),
+        Regime::Chaotic => (0.413, 0.453),
+    }
+}
+
+/// For every pair of pieces of different motions in one fall (each but the last, which the
+/// landing slows): the motions, the ratio of their mean descent speeds, and the range of
+/// that ratio the APW model allows ([`model_descent_range`]), over every preset's falls.
+pub(crate) fn descent_speed_ratios() -> Vec<(Regime, Regime, f64, (f64, f64))> {
+    let mut out = Vec::new();
+    for (_, _, _, falls) in falls() {
+        for t in &falls {
+            let pieces = t.pieces();
+            let speeds: Vec<(Regime, f64)> = pieces[..pieces.len().saturating_sub(1)]
+                .iter()
+                .map(|p| {
+                    let drop = t.pose(p.start).0.y - t.pose(p.end).0.y;
+                    (p.regime, f64::from(drop / (p.end - p.start)))
+                })
+                .collect();
+            for (i, &(a, va)) in speeds.iter().enumerate() {
+                for &(b, vb) in &speeds[i + 1..] {
+                    if a != b {
+                        let (ra, rb) = (model_descent_range(a), model_descent_range(b));
+                        out.push((a, b, va / vb, (ra.0 / rb.1, ra.1 / rb.0)));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn each_motion_descends_at_the_apw_models_speed_relative_to_the_others() {
+    // The APW model descends 2–4 times faster in steady broadside descent than while
+    // fluttering, and every synthesized motion used to descend at exactly U (ratio 1). A
+    // fall keeps U as its mean (`fall_duration_matches_height_over_descent_speed`); its pieces
+    // must share it in the model's proportions, within 10 % (the motion graph blends the
+    // first and last moments of each piece into its neighbours).
+    let ratios = descent_speed_ratios();
+    let steady_flutter = ratios
+        .iter()
+        .filter(|r| r.0 == Regime::SteadyDescent && r.1 == Regime::Fluttering)
+        .count();
+    assert!(
+        steady_flutter >= 10,
+        "{steady_flutter} steady → fluttering falls"
+    );
+    for (a, b, ratio, (lo, hi)) in ratios {
+        assert!(
+            (0.9 * lo..=1.1 * hi).contains(&ratio),
+            "{a} against {b}: {ratio:.2} (the model: {lo:.2}–{hi:.2})"
+        );
+    }
+}

@@ -277,13 +277,6 @@ impl<'a> Synthesizer<'a> {
         // (`sequence_class`); every piece spends it as its drift.
         let class = pick_class(&landing_classes(&sequence), &mut rng);
         let b_i = positive_normal(class.b / 100.0, class.sigma() / 100.0, &mut rng);
-        let speeds = piece_descent_speeds(
-            &sequence,
-            &targets,
-            release.height,
-            params.descent_speed,
-            params.apw_inertia,
-        );
         'pieces: for (j, &regime) in sequence.iter().enumerate() {
             let scale = amplitude::motion_scale(regime, params, b_i);
             let reseat = if j == 0 {
@@ -306,6 +299,24 @@ impl<'a> Synthesizer<'a> {
                 };
             }
             cursor.drift_direction = drift_direction(regime, &cursor, &mut rng);
+            // The rest of the fall shares out what is left of its h / U in the APW model's
+            // proportions ([`piece_descent_speeds`]), so a piece that overshot its share of
+            // the height (it ends on a whole segment) does not shorten the fall.
+            let left = f64::from(cursor.position.y).max(0.0);
+            let time_left = release.height / params.descent_speed - cursor.time;
+            let mean_left = if time_left > 0.0 {
+                (left / time_left).clamp(0.5 * params.descent_speed, 2.0 * params.descent_speed)
+            } else {
+                params.descent_speed
+            };
+            let planned: f64 = targets[j.min(targets.len())..].iter().sum();
+            let descent = piece_descent_speeds(
+                &sequence[j..],
+                &targets[j.min(targets.len())..],
+                left.max(planned + 1e-9),
+                mean_left,
+                params.apw_inertia,
+            )[0];
             let piece_start = cursor.time;
             let piece_origin = cursor.position;
             let mut descended = 0.0;
@@ -326,7 +337,7 @@ impl<'a> Synthesizer<'a> {
                 }
                 first_segment = false;
                 let placement =
-                    self.place(regime, &scale, reseat, params, speeds[j], &cursor, &mut rng)?;
+                    self.place(regime, &scale, reseat, params, descent, &cursor, &mut rng)?;
                 let (end_pos, end_rot) = placement.raw_pose(&self.segments, placement.end());
                 let v = placement.end_velocity(&self.segments);
                 let horizontal = Vec3::new(v.x, 0.0, v.z);
@@ -424,12 +435,17 @@ impl<'a> Synthesizer<'a> {
         // peak would is played slower (its mean descent stays `descent` through s_v below).
         let (peak_turn, peak_side) = self.segments.peak_rates(index).unwrap_or((0.0, 0.0));
         let tumbling_rate = amplitude::TUMBLING_RATE_COEFFICIENT * u / params.width;
-        let omega = if peak_turn > 0.0 {
-            scale
-                .omega
-                .min(amplitude::MAX_TURN_RATE * tumbling_rate / f64::from(peak_turn))
+        // A steady descent's residual wobble has no frequency of its own: its half turn is
+        // played faster as it descends faster, so one segment spans the same height.
+        let base = if regime == Regime::SteadyDescent {
+            scale.omega * descent / u
         } else {
             scale.omega
+        };
+        let omega = if peak_turn > 0.0 {
+            base.min(amplitude::MAX_TURN_RATE * tumbling_rate / f64::from(peak_turn))
+        } else {
+            base
         };
         let duration = f64::from(info.duration) / omega;
         let s_v = (descent * duration / f64::from(-v.y)) as f32;
