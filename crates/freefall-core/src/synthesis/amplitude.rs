@@ -2,8 +2,8 @@
 //!
 //! Stored segments are normalised (time in 1/Ω, lengths in the horizontal amplitude; see
 //! [`crate::segment_set`]). This module chooses, per primitive motion, the real angular
-//! frequency Ω and the real horizontal size; the vertical scale is then fixed by the body's
-//! mean descent speed U (eq 2.15) in the synthesizer.
+//! frequency Ω and the real horizontal size; the vertical scale is then fixed by the piece's
+//! mean descent speed in the synthesizer ([`super::descent_speeds`]).
 //!
 //! - Spatial deviation (eq 4.4, eq 4.6): each motion group's landing distance at the
 //!   reference height (125 cm) is Gaussian; we take the Fig 4.5 class that best isolates each
