@@ -283,6 +283,18 @@ fn fluttering_strips_climb_before_most_turning_points() {
 }
 
 #[test]
+fn tumbling_strips_glide_within_apws_range() {
+    // Andersen, Pesavento & Wang 2005 (Table 1): tumbling plates in water descend along
+    // 43–66° from the vertical. Belmonte's strip (d) (Fr 0.89) tumbles; at the paper's
+    // Fig 4.5 glide it drifted at 31° on average.
+    let (label, chord, mass, _) = BELMONTE[3];
+    let glides = tumbling_glides(&belmonte_strip(chord, mass), &WATER, 0.5, FALLS);
+    assert!(glides.len() >= 10, "{label}: {} tumbling pieces", glides.len());
+    let m = mean(&glides);
+    assert!((43.0..=66.0).contains(&m), "{label}: mean glide {m:.1}°");
+}
+
+#[test]
 fn tumbling_thin_disks_glide_less_than_20_degrees_from_vertical() {
     // Tinklenberg et al. 2023; before the disk's own glide angle, a tumbling disk drifted at
     // the paper's 31° on average.
@@ -390,7 +402,7 @@ fn rows() -> Vec<Row> {
         note: "the diagram's Re ≈ 100 edge is a band now, so 1 mm disks can tumble, but a \
                diagram whose motions change monotonically with Re cannot reverse the order",
     });
-    // Glide angles of tumbling (issue 26, item 3): a disk's own, a plate's still the paper's.
+    // Glide angles of tumbling: a disk's own, a plate's from the APW model.
     let disk = tinklenberg_disk(0.003);
     let glides = tumbling_glides(&disk, &Fluid::AIR_20C, 1.0, 800);
     let under = glides.iter().filter(|&&g| g < 20.0).count();
@@ -420,9 +432,10 @@ fn rows() -> Vec<Row> {
         ),
         ratio: None,
         agrees: (43.0..=66.0).contains(&mean(&glides)),
-        note: "a plate tumbles at the paper's Fig 4.5 glide (31° on average); the APW model's \
-               own glide (58–66° in its periodic-tumbling window) is not carried over, since \
-               the model does not tumble at these plates' I*",
+        note: "a plate's tumbling glide is the APW model's (44–66° in its periodic-tumbling \
+               window) read as far past the model's flutter-to-tumble transition as the \
+               plate is past Belmonte's Fr_c, falling to the reference paper's Fig 4.5 glide \
+               (31°) at the paper's own Froude number",
     });
     let petal = Preset::petal();
     let synth = Synthesizer::new(Database::builtin().segment_set());

@@ -12,7 +12,8 @@
 //! - Tumbling (eq 4.5, 4.7): the deviation grows linearly with height, `d(h) = d1 h + d2`.
 //!   The thesis says `d1 ~ 1, d2 ~ 0`; its own Fig 4.5 class 1 (tumbling only) lands at a mean
 //!   76.4 cm from 125 cm, i.e. `d1 = 0.61` — a descent inclined 31° from vertical — and we use
-//!   that. The tumbling rate follows Mahadevan, Ryu & Samuel (1999), Ω ∝ b^(1/2)/a (the
+//!   that for the reference paper; another body's tumbling is tilted from it to the body's
+//!   own mean glide ([`plate_tumbling_glide`], [`DISK_TUMBLING_GLIDE`]). The tumbling rate follows Mahadevan, Ryu & Samuel (1999), Ω ∝ b^(1/2)/a (the
 //!   thesis's "Ω ~ sqrt(b/a)" is missing its dimensions): `Ω = c_T U / a` with `U ∝ sqrt(b)`.
 //!   The scaling leaves `c_T` open; we take it from the periodic tumbling of Andersen,
 //!   Pesavento & Wang (2005), whose database reference the tumbling segments carry: one
@@ -38,8 +39,11 @@
 //!   drift, slower than the descent). A 22 cm radius at 0.5 U took 3.5 s per turn, twice the
 //!   whole fall of the reference paper: the "spiral" was a single half-arc.
 
+use super::descent_speeds::held_lerp;
 use super::fall_params::FallParams;
 use super::landing_distances::{ClassGaussian, LANDING_CLASSES, LANDING_REFERENCE_HEIGHT};
+use super::reference_bodies::thesis_paper_froude;
+use crate::phase_diagram::FROUDE_CRITICAL;
 use crate::regime::Regime;
 
 /// Deviation coefficient `k` of eq 4.6: `a / L` of the reference paper (2 cm / 8 cm).
@@ -55,8 +59,47 @@ pub const TUMBLING_D2: f64 = 0.0;
 /// Coletti (2023) saw tumbling thin disks drift less than 20° from vertical, against the
 /// 31° of the paper's tumbling (Fig 4.5 class 1, [`TUMBLING_D1`]). They give no mean; 12°
 /// keeps 97 % of falls under 20° with the spread of Fig 4.5's class (±22 %, one σ), which a
-/// disk's drift keeps. A plate keeps the paper's 31° (`docs/physics.md#glide-angles`).
+/// disk's drift keeps. A plate's comes from the APW model ([`plate_tumbling_glide`];
+/// `docs/physics.md#glide-angles`).
 pub const DISK_TUMBLING_GLIDE: f64 = 12.0;
+
+/// The APW model's glide angle from the vertical while tumbling periodically, degrees:
+/// `(I*, glide)` (paper coefficients, released at rest 0.3 rad from horizontal, the mean
+/// sideways over the mean downward velocity of the last 200 of 400 time units, RK4 with
+/// dt = 0.005). The model tumbles periodically only in I* ≈ 1.25–1.42; past it its drift
+/// dies away (13.8° at I* = 2.0, chaotic; 4° at 2.5) and near 3 it flutters about broadside.
+pub const APW_TUMBLING_GLIDE: [(f64, f64); 4] =
+    [(1.25, 44.5), (1.3, 57.8), (1.35, 64.0), (1.4, 66.4)];
+
+/// The flutter-to-tumble transition of the APW model, `I*_C` (Andersen, Pesavento & Wang
+/// 2005, part 2; `docs/physics.md#apw-facts`).
+pub const APW_CRITICAL_INERTIA: f64 = 1.2191;
+
+/// The place of a plate of Froude number `froude` on the APW model's I* axis for its
+/// tumbling glide: as far past the model's transition `I*_C` as the plate is past its own,
+/// Belmonte's `Fr_c` (`I*_C · Fr / Fr_c`). Plates tumble in experiments at I* below the
+/// model's whole tumbling window (APW's own at 0.16–0.48, Belmonte's strip (d) at 0.93), so
+/// the model's glide is read at the same distance past the transition, not at the same I*.
+pub fn tumbling_equivalent_inertia(froude: f64) -> f64 {
+    APW_CRITICAL_INERTIA * froude / FROUDE_CRITICAL
+}
+
+/// The mean glide angle from vertical (degrees) of a tumbling plate of Froude number
+/// `froude`: [`APW_TUMBLING_GLIDE`] at its [`tumbling_equivalent_inertia`], and past the
+/// model's window a straight line down to the reference paper's Fig 4.5 glide
+/// (atan [`TUMBLING_D1`] ≈ 31°) at the paper's own place, held beyond it and below the
+/// window's first row. The paper's row is Razavi's measured falls, where the model has no
+/// periodic tumbling left to read: so the reference paper keeps Fig 4.5, and a body just
+/// past the transition drifts as the model does (`docs/physics.md#glide-angles`).
+pub fn plate_tumbling_glide(froude: f64) -> f64 {
+    let paper = (
+        tumbling_equivalent_inertia(thesis_paper_froude()),
+        TUMBLING_D1.atan().to_degrees(),
+    );
+    let mut rows = APW_TUMBLING_GLIDE.to_vec();
+    rows.push(paper);
+    held_lerp(&rows, tumbling_equivalent_inertia(froude))
+}
 
 /// Period of one revolution of the APW model's periodic tumbling, in its time unit
 /// `a_s / u_t` (semi-chord over `sqrt((ρs/ρf − 1) g b_s)`, semi-thickness `b_s`): 15.4, the
@@ -231,13 +274,15 @@ pub fn motion_scale(regime: Regime, params: &FallParams, b_i: f64) -> MotionScal
             },
         },
         Regime::Tumbling => {
-            // d(h)/h with d1 drawn: b_i / h_ref (no L/a factor: eq 4.5 has none); a disk
-            // glides steeper, at its own mean angle with the same relative spread.
-            let glide = if params.is_disk {
-                DISK_TUMBLING_GLIDE.to_radians().tan() / TUMBLING_D1
+            // d(h)/h with d1 drawn: b_i / h_ref (no L/a factor: eq 4.5 has none), tilted from
+            // the reference paper's mean glide to the body's own with the same relative
+            // spread: a disk's from Tinklenberg et al., a plate's from the APW model.
+            let mean_glide = if params.is_disk {
+                DISK_TUMBLING_GLIDE
             } else {
-                1.0
+                plate_tumbling_glide(params.froude)
             };
+            let glide = mean_glide.to_radians().tan() / TUMBLING_D1;
             MotionScale {
                 omega: TUMBLING_RATE_COEFFICIENT * u / a,
                 extent: Extent::Drift {
@@ -370,6 +415,38 @@ mod tests {
             panic!("spirals orbit")
         };
         assert_close!(radius, flutter_swing(&p).half_width, abs = 1e-12);
+    }
+
+    #[test]
+    fn apw_tumbling_glide_table_is_what_the_model_does() {
+        use crate::ode::{simulate, Apw, PlanarState};
+        for (inertia, glide) in [APW_TUMBLING_GLIDE[0], APW_TUMBLING_GLIDE[3]] {
+            let s = simulate(
+                &Apw::new(inertia).unwrap(),
+                PlanarState::at_rest(0.3),
+                0.005,
+                400.0,
+            )
+            .unwrap();
+            let (a, b) = (&s[s.len() / 2], &s[s.len() - 1]);
+            let measured = ((b.x - a.x) / (b.y - a.y)).abs().atan().to_degrees();
+            assert_close!(measured, glide, abs = 0.3, "I* = {inertia}");
+        }
+    }
+
+    #[test]
+    fn the_reference_paper_keeps_fig_4_5_and_a_strip_past_the_transition_glides_as_the_model() {
+        // The reference paper's tumbling slope is Fig 4.5's, unchanged.
+        let paper = plate_tumbling_glide(thesis_paper_froude());
+        assert_close!(paper.to_radians().tan(), TUMBLING_D1, rel = 1e-9);
+        // A plate just past Belmonte's Fr_c sits just past the model's I*_C: the model's
+        // first tumbling row; one at the model's window's end takes its last row.
+        assert_close!(plate_tumbling_glide(FROUDE_CRITICAL), 44.5, abs = 1e-9);
+        let end = 1.4 / APW_CRITICAL_INERTIA * FROUDE_CRITICAL;
+        assert_close!(plate_tumbling_glide(end), 66.4, abs = 1e-9);
+        // Between the window and the paper the glide falls from 66.4° to the paper's 31.4°.
+        let between = plate_tumbling_glide(0.5 * (end + thesis_paper_froude()));
+        assert_close!(between, 0.5 * (66.4 + paper), abs = 1e-9);
     }
 
     #[test]

@@ -41,8 +41,9 @@ pub const APW_TUMBLING_DESCENT: [(f64, f64); 4] =
 /// I* = 2.0 and 0.453 at 2.5, measured as [`APW_FLUTTER_DESCENT`]; their mean.
 pub const APW_CHAOTIC_DESCENT: f64 = 0.433;
 
-/// `rows` at `x`, linear between rows and held at the end rows outside them.
-fn held_lerp(rows: &[(f64, f64)], x: f64) -> f64 {
+/// `rows` (sorted by their first column) at `x`, linear between rows and held at the end
+/// rows outside them.
+pub(super) fn held_lerp(rows: &[(f64, f64)], x: f64) -> f64 {
     let (first, last) = (rows[0], rows[rows.len() - 1]);
     if x <= first.0 {
         return first.1;

@@ -40,8 +40,9 @@ mod synthesizer;
 mod trajectory;
 
 pub use amplitude::{
-    deviation_class, flutter_swing, motion_scale, spatial_deviation, tumbling_amplitude,
-    tumbling_deviation, Extent, FlutterSwing, MotionScale, ANCHOR_TURN_RATE, APW_FLUTTER,
+    deviation_class, flutter_swing, motion_scale, plate_tumbling_glide, spatial_deviation,
+    tumbling_amplitude, tumbling_deviation, tumbling_equivalent_inertia, Extent, FlutterSwing,
+    MotionScale, ANCHOR_TURN_RATE, APW_CRITICAL_INERTIA, APW_FLUTTER, APW_TUMBLING_GLIDE,
     APW_TUMBLING_PERIOD, CHAOTIC_PEAK_SPEED, DEVIATION_COEFFICIENT, DISK_STROUHAL,
     DISK_TUMBLING_GLIDE, MAX_TURN_RATE, ORBIT_SPEED_RATIO, TUMBLING_D1, TUMBLING_D2,
     TUMBLING_RATE_COEFFICIENT,

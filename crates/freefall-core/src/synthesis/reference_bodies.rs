@@ -39,3 +39,12 @@ pub(crate) fn mix_of((body, fluid): (Body, Fluid)) -> RegimeMix {
         .and_then(|d| d.regime_mix().ok())
         .expect("the reference bodies fall and lie on their diagram")
 }
+
+/// The Froude number of the reference paper ([`thesis_paper`]), which Fig 4.5's tumbling
+/// glide belongs to ([`super::amplitude::plate_tumbling_glide`]).
+pub(crate) fn thesis_paper_froude() -> f64 {
+    let (body, fluid) = thesis_paper();
+    body.dimensionless(&fluid)
+        .expect("the reference paper falls")
+        .froude
+}
