@@ -289,7 +289,11 @@ fn tumbling_strips_glide_within_apws_range() {
     // Fig 4.5 glide it drifted at 31° on average.
     let (label, chord, mass, _) = BELMONTE[3];
     let glides = tumbling_glides(&belmonte_strip(chord, mass), &WATER, 0.5, FALLS);
-    assert!(glides.len() >= 10, "{label}: {} tumbling pieces", glides.len());
+    assert!(
+        glides.len() >= 10,
+        "{label}: {} tumbling pieces",
+        glides.len()
+    );
     let m = mean(&glides);
     assert!((43.0..=66.0).contains(&m), "{label}: mean glide {m:.1}°");
 }

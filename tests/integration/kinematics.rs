@@ -220,3 +220,71 @@ fn each_motion_descends_at_the_apw_models_speed_relative_to_the_others() {
         );
     }
 }
+
+/// Of the frames of planar pieces (fluttering, chaotic, tumbling) over `falls` falls of
+/// `body` in `fluid` from `height` that turn faster than half the tumbling rate, away from
+/// joints and the landing: the share whose turning axis lies within 25° of the body's
+/// length axis (so its width, the chord every rate is computed from, sweeps the plane).
+fn share_turning_about_the_length(
+    body: &freefall::core::body::Body,
+    fluid: &freefall::core::body::Fluid,
+    height: f64,
+    falls: u64,
+) -> (f64, usize) {
+    let synth = Synthesizer::new(Database::builtin().segment_set());
+    let p = FallParams::from_body(body, fluid).unwrap();
+    let tumbling = (TUMBLING_RATE_COEFFICIENT * p.descent_speed / p.width) as f32;
+    let (mut about_length, mut frames) = (0usize, 0usize);
+    for seed in 0..falls {
+        let t = synth
+            .synthesize(body, fluid, &Release::from_height(height), seed)
+            .unwrap();
+        let s = t.sample_at_fps(FPS).unwrap();
+        let omega = angular_velocities(&s);
+        for (k, w) in omega.iter().enumerate() {
+            let f = &s[k];
+            let near_joint = t.joints().iter().any(|j| (j - f.t).abs() < 0.1);
+            if !f.regime.is_planar()
+                || near_joint
+                || f.t > t.duration() - 0.5
+                || w.length() < 0.5 * tumbling
+            {
+                continue;
+            }
+            let length = f.rotation * Vec3::X;
+            frames += 1;
+            about_length += usize::from(w.normalize().dot(length).abs() > 25f32.to_radians().cos());
+        }
+    }
+    (about_length as f64 / frames.max(1) as f64, frames)
+}
+
+#[test]
+fn planar_motions_turn_about_the_length_axis_with_the_width_sweeping() {
+    // Every planar rate (Ω, the swing, Re, I*) is computed from the width a; a plate turns
+    // about its long axis with its short side sweeping (Belmonte et al.'s strips, Mahadevan
+    // et al.'s cards, Andersen et al.'s plates). A long paper strip (16 × 2 cm, 80 g/m²)
+    // and the thesis's paper used to flutter about their width axis, the length sweeping.
+    let strip = freefall::core::body::Body::new(
+        freefall::core::body::Shape::Rectangle {
+            length: 0.16,
+            width: 0.02,
+        },
+        0.0001,
+        800.0,
+    )
+    .unwrap();
+    let paper = Preset::paper();
+    for (name, body, fluid) in [
+        ("strip", &strip, &paper.fluid),
+        ("paper", &paper.body, &paper.fluid),
+    ] {
+        let (share, frames) = share_turning_about_the_length(body, fluid, 1.25, 40);
+        assert!(frames >= 200, "{name}: {frames} frames");
+        assert!(
+            share >= 0.8,
+            "{name}: {:.0} % of frames turn about the length",
+            100.0 * share
+        );
+    }
+}

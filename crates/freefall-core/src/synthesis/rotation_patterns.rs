@@ -22,10 +22,25 @@
 //!
 //! So: main motion steady descent → A; main motion chaotic (beyond V3) → E; otherwise a body
 //! whose Froude number is below V2 = Fr_c = 0.67 (Belmonte et al. 1998: strips below Fr_c only
-//! flutter) → C; above it (it can tumble): a square-ish plate (a/L ≥ 0.8, not a disk) → F, an
-//! elongated one (L/a ≥ 2) → B, else → D. V1 = V2/2 has no dimensionless counterpart we can
-//! justify and is not used. The thesis's paper (8 × 2 cm, Fr ≈ 1.8) comes out as B, the
-//! pattern its §6.2 reports.
+//! flutter) → C; above it (it can tumble): a square-ish plate (its shorter side at least 0.8
+//! of its longer, not a disk) → F, an elongated one (L/a ≥ 2) → B, else → D. V1 = V2/2 has no
+//! dimensionless counterpart we can justify and is not used. The thesis's paper (8 × 2 cm,
+//! Fr ≈ 1.8) comes out as B, the pattern its §6.2 reports.
+//!
+//! # Which axis the planar motions turn about (physics over the thesis)
+//! Read literally, patterns A–D flutter "in the width axis": the body turns about its width
+//! axis, so its *length* L sweeps through the plane of motion. But every rate of a planar
+//! motion is computed from the chord `a` that sweeps — the tumbling rate `c_T U / a`, the
+//! flutter's APW swing in semi-chords `a/2` and its period in `a_s / u_t`, and Re and I*
+//! themselves — so a length sweeping at those rates turns L/a times too fast for its size
+//! (4× for the thesis's paper, 1.74× for its leaf). Real plates and strips turn about their
+//! long, spanwise axis with the short chord sweeping: Belmonte et al.'s strips (their 5.1 cm
+//! chord sweeping about a 0.75 cm span, the body's `width` and `length` here), Mahadevan et
+//! al.'s cards, Andersen et al.'s plates. So every planar motion (fluttering, chaotic,
+//! tumbling) turns about the length axis, with the width `a` sweeping, in every pattern but
+//! the square-ish F, whose diagonal is within 20 % of either side; the irregular E draws the
+//! length axis or a diagonal. The patterns still set the helix and spiral's axis and the
+//! diagonal of F (`docs/physics.md#rotation-axis`).
 
 use glam::Quat;
 use rand::{Rng, RngExt};
@@ -90,7 +105,7 @@ pub fn choose_pattern(params: &FallParams) -> RotationPattern {
     if params.froude < V2_FROUDE {
         return RotationPattern::C;
     }
-    let aspect = params.width / params.length;
+    let aspect = params.width.min(params.length) / params.width.max(params.length);
     if !params.is_disk && aspect >= 0.8 {
         RotationPattern::F
     } else if params.elongation() >= 2.0 {
@@ -102,20 +117,18 @@ pub fn choose_pattern(params: &FallParams) -> RotationPattern {
 
 impl RotationPattern {
     /// The axis `regime` turns about under this pattern. Irregular (E) draws one per piece.
+    /// A planar motion turns about the length axis, its width sweeping, except under F's
+    /// diagonal (see the module docs).
     pub fn axis_for<R: Rng + ?Sized>(self, regime: Regime, rng: &mut R) -> BodyAxis {
         use RotationPattern::*;
-        let rotating = matches!(regime, Regime::Tumbling | Regime::Helix | Regime::Spiral);
+        let planar = regime.is_planar();
         match self {
-            A | C => BodyAxis::Width,
-            B => match regime {
-                Regime::Tumbling | Regime::Helix | Regime::Spiral => BodyAxis::Length,
-                _ => BodyAxis::Width, // fluttering, and the chaotic "rotation in width axis"
-            },
-            D => {
-                if rotating || regime == Regime::Chaotic {
+            F => BodyAxis::Diagonal,
+            E if planar => {
+                if rng.random::<bool>() {
                     BodyAxis::Length
                 } else {
-                    BodyAxis::Width
+                    BodyAxis::Diagonal
                 }
             }
             E => match rng.random_range(0..3u8) {
@@ -123,7 +136,15 @@ impl RotationPattern {
                 1 => BodyAxis::Length,
                 _ => BodyAxis::Diagonal,
             },
-            F => BodyAxis::Diagonal,
+            _ if planar => BodyAxis::Length,
+            A | C => BodyAxis::Width,
+            B | D => {
+                if regime == Regime::SteadyDescent {
+                    BodyAxis::Width
+                } else {
+                    BodyAxis::Length
+                }
+            }
         }
     }
 }
@@ -184,9 +205,23 @@ mod tests {
             RotationPattern::B.axis_for(Regime::Tumbling, &mut rng),
             BodyAxis::Length
         );
-        assert_eq!(
-            RotationPattern::B.axis_for(Regime::Fluttering, &mut rng),
-            BodyAxis::Width
-        );
+        // The width sweeps in every planar motion, the fluttering that the thesis puts "in
+        // the width axis" included: its rates are the width's.
+        for pattern in [RotationPattern::A, RotationPattern::B, RotationPattern::C] {
+            for regime in [Regime::Fluttering, Regime::Chaotic, Regime::Tumbling] {
+                assert_eq!(pattern.axis_for(regime, &mut rng), BodyAxis::Length);
+            }
+        }
+        for _ in 0..20 {
+            let axis = RotationPattern::E.axis_for(Regime::Fluttering, &mut rng);
+            assert_ne!(axis, BodyAxis::Width);
+        }
+    }
+
+    #[test]
+    fn a_strip_whose_chord_is_its_long_side_is_not_square() {
+        // Belmonte's strip (a): 0.75 cm span (`length`), 5.1 cm chord (`width`).
+        let strip = params(0.0075, 0.051, 1.0, Regime::Tumbling, false);
+        assert_ne!(choose_pattern(&strip), RotationPattern::F);
     }
 }
