@@ -145,8 +145,8 @@ fn steady_descent_barely_turns() {
 }
 
 /// The thesis's coin (2 cm aluminium disk in water, fluttering region), 60 falls on the
-/// default path: the Strouhal number `f d / U` of each fluttering piece, sorted, from the
-/// reversals of its swing (two per period).
+/// default path: the Strouhal number `f d / U` of each fluttering piece with at least three
+/// reversals of its swing (two per period), sorted, timed between its first and last.
 pub(crate) fn coin_strouhal_numbers() -> Vec<f64> {
     let coin = Preset::coin();
     let synth = Synthesizer::new(Database::builtin().segment_set());
@@ -173,12 +173,19 @@ pub(crate) fn coin_strouhal_numbers() -> Vec<f64> {
             let Some(axis) = w.iter().find(|v| v.length() > 1e-4).map(|v| v.normalize()) else {
                 continue;
             };
-            let reversals = w
+            let reversals: Vec<f32> = w
                 .windows(2)
-                .filter(|x| (x[0].dot(axis) > 0.0) != (x[1].dot(axis) > 0.0))
-                .count();
-            let duration = f64::from(piece.end - piece.start);
-            let f = reversals as f64 / 2.0 / duration;
+                .zip(frames.iter().skip(1))
+                .filter(|(x, _)| (x[0].dot(axis) > 0.0) != (x[1].dot(axis) > 0.0))
+                .map(|(_, f)| f.t)
+                .collect();
+            let n = reversals.len();
+            if n < 3 {
+                continue;
+            }
+            // Two reversals a period, timed between the first and the last so that where
+            // the piece starts and the ground cuts it does not count.
+            let f = (n - 1) as f64 / 2.0 / f64::from(reversals[n - 1] - reversals[0]);
             st.push(f * p.width / p.descent_speed);
         }
     }
@@ -195,8 +202,9 @@ fn fluttering_swings_at_its_frequency() {
     // al. 1964, Field et al. 1997, Zhong et al. 2011; `DISK_STROUHAL` = 0.15), not at the
     // two-dimensional APW plate's √2 / T* ≈ 0.30 (`APW_FLUTTER`'s first row). The widest
     // stored swings are slowed so they turn no faster than `MAX_TURN_RATE` tumbling rates,
-    // and the blends at the ends of each piece add or remove reversals (some 10 %), so the
-    // median sits in the lower part of that range.
+    // so the median sits in the lower part of that range. (Counting reversals over a whole
+    // piece's duration instead read 0.101, then 0.092 once the coin's falls end where the
+    // ground cuts a glide's dive: a coin falls only about two and a half periods.)
     let plate = SQRT_2 / APW_FLUTTER[0].2;
     assert!(
         (0.08..=0.2).contains(&median),
