@@ -120,7 +120,7 @@ impl RawSegment {
 ///   consecutive turning points, Ωt from π/2 to 3π/2 (glide right, towards +x) or 3π/2 to
 ///   5π/2 (glide left), descending u π with u = U/A_x ∈ [0.1, 0.6] (which covers the thesis's
 ///   Fig 3.6, U/A_x = 0.19 … 0.45). The vertical motion about that mean is the APW model's
-///   (the references' [`VerticalSwing`], swept across their I* = 0.3–1.1), not eq 3.3's
+///   (the references' `VerticalSwing`, swept across their I* = 0.3–1.1), not eq 3.3's
 ///   `A_y sin 2Ωt`: eq 3.3 puts the extremes of the vertical speed a quarter glide from the
 ///   turning points and leaves their size free, while the model climbs before each turning
 ///   point (Pesavento & Wang 2004), with a swing 1.8–2.1 times its mean descent
