@@ -20,11 +20,13 @@ pub struct FallParams {
     pub is_disk: bool,
     /// Mean descent speed `U`, m/s (eq 2.15).
     pub descent_speed: f64,
-    /// Froude number of Belmonte et al. (1998) (see [`crate::dimensionless::froude_number`]).
+    /// Froude number of Belmonte et al. (1998) (see [`crate::dimensionless::froude_number`]);
+    /// it also places a plate's tumbling glide ([`super::amplitude::plate_tumbling_glide`]).
     pub froude: f64,
     /// Andersen, Pesavento & Wang's (2005) `I* = ρs b / (ρf a)`
     /// ([`crate::dimensionless::Dimensionless::inertia_apw`]): it sets the size and period of
-    /// the fluttering swing ([`super::amplitude::flutter_swing`]).
+    /// the fluttering swing ([`super::amplitude::flutter_swing`]) and how fast each motion
+    /// descends relative to the others ([`super::descent_speeds::model_descent`]).
     pub apw_inertia: f64,
     /// The main motion on the body's own phase diagram (§2.4.3;
     /// [`crate::dimensionless::Dimensionless::regime`]).
