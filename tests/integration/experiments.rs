@@ -538,9 +538,10 @@ fn rows() -> Vec<Row> {
         agrees: (0.1..=0.2).contains(&median),
         note: "the disk's own Strouhal number (0.15) sets the swing; the widest stored swings \
                are slowed so they turn at most 2 tumbling rates, which lowers the median. It \
-               is timed between each piece's first and last reversal of its swing; counted \
-               over whole pieces, which a piece's ends bias upwards, it read just above 0.1 \
-               (0.101) before a fluttering glide dived and climbed, and timed this way 0.091",
+               is timed between each piece's first and last reversal of its swing, the \
+               landing's last half second left out; counted over whole pieces, landing \
+               included, it read 0.101 before the fluttering glides dived and climbed and \
+               0.092 after",
     });
     let p99s = crate::kinematics::chaotic_sideways_p99();
     let worst = p99s.iter().map(|x| x.1).fold(0.0, f64::max);

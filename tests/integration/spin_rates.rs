@@ -146,7 +146,8 @@ fn steady_descent_barely_turns() {
 
 /// The thesis's coin (2 cm aluminium disk in water, fluttering region), 60 falls on the
 /// default path: the Strouhal number `f d / U` of each fluttering piece with at least three
-/// reversals of its swing (two per period), sorted, timed between its first and last.
+/// reversals of its swing (two per period) before the landing's last half second, sorted,
+/// timed between its first and last.
 pub(crate) fn coin_strouhal_numbers() -> Vec<f64> {
     let coin = Preset::coin();
     let synth = Synthesizer::new(Database::builtin().segment_set());
@@ -157,6 +158,7 @@ pub(crate) fn coin_strouhal_numbers() -> Vec<f64> {
             .synthesize_params(&p, &Release::from_height(coin.height), seed)
             .unwrap();
         let s = t.sample_at_fps(FPS).unwrap();
+        let t_end = t.duration();
         for piece in t.pieces().iter().filter(|x| x.regime == Regime::Fluttering) {
             let frames: Vec<_> = s
                 .iter()
@@ -173,11 +175,13 @@ pub(crate) fn coin_strouhal_numbers() -> Vec<f64> {
             let Some(axis) = w.iter().find(|v| v.length() > 1e-4).map(|v| v.normalize()) else {
                 continue;
             };
+            // The last half second is left out: the landing slows the motion to a stop.
             let reversals: Vec<f32> = w
                 .windows(2)
                 .zip(frames.iter().skip(1))
                 .filter(|(x, _)| (x[0].dot(axis) > 0.0) != (x[1].dot(axis) > 0.0))
                 .map(|(_, f)| f.t)
+                .filter(|&t| t < t_end - 0.5)
                 .collect();
             let n = reversals.len();
             if n < 3 {
@@ -203,8 +207,9 @@ fn fluttering_swings_at_its_frequency() {
     // two-dimensional APW plate's √2 / T* ≈ 0.30 (`APW_FLUTTER`'s first row). The widest
     // stored swings are slowed so they turn no faster than `MAX_TURN_RATE` tumbling rates,
     // so the median sits in the lower part of that range. (Counting reversals over a whole
-    // piece's duration instead read 0.101, then 0.092 once the coin's falls end where the
-    // ground cuts a glide's dive: a coin falls only about two and a half periods.)
+    // piece's duration, landing included, read 0.101, then 0.092 once the coin's falls end
+    // where the ground cuts a glide's dive: a coin falls only about two and a half periods,
+    // so a piece's ends and the landing's slowing weigh on such a count.)
     let plate = SQRT_2 / APW_FLUTTER[0].2;
     assert!(
         (0.08..=0.2).contains(&median),
