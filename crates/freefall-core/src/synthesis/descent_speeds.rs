@@ -77,7 +77,9 @@ pub fn model_descent(regime: Regime, inertia: f64) -> f64 {
 /// every piece but the last descends `transients[j]` metres (the last runs to the ground),
 /// for a body of descent-speed scale `u` (eq 2.15) and model `inertia`: `u c_j / c̄` with
 /// `c̄ = h / Σ h_j / c_j`, so that the pieces together take `h / u` (see the module docs).
-pub fn piece_descent_speeds(
+/// The synthesizer's plumbing: `transients` holds one height fewer than `sequence` has
+/// motions, all positive and together below `height`.
+pub(crate) fn piece_descent_speeds(
     sequence: &[Regime],
     transients: &[f64],
     height: f64,

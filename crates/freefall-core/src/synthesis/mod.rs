@@ -11,8 +11,8 @@
 //!   of each motion (§4.4.1): swings and circles from the APW model's fluttering, drifts from
 //!   the landing-distance Gaussians of Fig 4.5 ([`LANDING_CLASSES`], [`landing_distance_cdf`])
 //!   of the fall's Table 4.1 class ([`landing_classes`]).
-//! - [`piece_descent_speeds`], [`model_descent`]: how fast each piece of a fall descends, in
-//!   the APW model's proportions about the fall's mean, eq 2.15's U.
+//! - [`model_descent`]: how fast each motion descends in the APW model; a fall's pieces share
+//!   its mean, eq 2.15's U, in those proportions (`descent_speeds.rs`).
 //! - [`RotationPattern`], [`choose_pattern`]: rotation patterns A–F (§4.4.2, Fig 4.6).
 //! - [`BLEND_FRACTION`]: C0/C1 splicing of segments by the motion graph (§4.3, eqs 4.8–4.9).
 //! - [`Trajectory`]: the result, cheap to sample per frame.
@@ -48,8 +48,8 @@ pub use amplitude::{
     TUMBLING_RATE_COEFFICIENT,
 };
 pub use descent_speeds::{
-    model_descent, piece_descent_speeds, APW_CHAOTIC_DESCENT, APW_FLUTTER_DESCENT,
-    APW_TUMBLING_DESCENT, BROADSIDE_DESCENT,
+    model_descent, APW_CHAOTIC_DESCENT, APW_FLUTTER_DESCENT, APW_TUMBLING_DESCENT,
+    BROADSIDE_DESCENT,
 };
 pub use error::{MarkovError, SynthesisError};
 pub use fall_params::{FallParams, MIN_MIX_SHARE};
