@@ -11,8 +11,8 @@
 //! U as its mean descent speed and its pieces share it out in the model's proportions:
 //! piece `j` of a fall descends at `U c_j / c̄`, `c_j` the model's speed of its motion at the
 //! body's I* ([`model_descent`]), `c̄` the mean that makes the whole fall take `h / U`
-//! ([`piece_descent_speeds`]). A steady descent after a flutter then falls about 2–4 times
-//! faster than the flutter did, as in the model.
+//! ([`piece_descent_speeds`]). A steady descent then falls about 2–4 times faster than a
+//! flutter in the same fall, as in the model.
 
 use crate::regime::Regime;
 
