@@ -11,6 +11,8 @@
 //!   of each motion (§4.4.1): swings and circles from the APW model's fluttering, drifts from
 //!   the landing-distance Gaussians of Fig 4.5 ([`LANDING_CLASSES`], [`landing_distance_cdf`])
 //!   of the fall's Table 4.1 class ([`landing_classes`]).
+//! - [`model_descent`]: how fast each motion descends in the APW model; a fall's pieces share
+//!   its mean, eq 2.15's U, in those proportions (`descent_speeds.rs`).
 //! - [`RotationPattern`], [`choose_pattern`]: rotation patterns A–F (§4.4.2, Fig 4.6).
 //! - [`BLEND_FRACTION`]: C0/C1 splicing of segments by the motion graph (§4.3, eqs 4.8–4.9).
 //! - [`Trajectory`]: the result, cheap to sample per frame.
@@ -22,6 +24,7 @@
 //! `cargo doc --document-private-items` renders them.
 
 mod amplitude;
+mod descent_speeds;
 mod error;
 mod fall_params;
 mod landing_distances;
@@ -37,11 +40,16 @@ mod synthesizer;
 mod trajectory;
 
 pub use amplitude::{
-    deviation_class, flutter_swing, motion_scale, spatial_deviation, tumbling_amplitude,
-    tumbling_deviation, Extent, FlutterSwing, MotionScale, ANCHOR_TURN_RATE, APW_FLUTTER,
+    deviation_class, flutter_swing, motion_scale, plate_tumbling_glide, spatial_deviation,
+    tumbling_amplitude, tumbling_deviation, tumbling_equivalent_inertia, Extent, FlutterSwing,
+    MotionScale, ANCHOR_TURN_RATE, APW_CRITICAL_INERTIA, APW_FLUTTER, APW_TUMBLING_GLIDE,
     APW_TUMBLING_PERIOD, CHAOTIC_PEAK_SPEED, DEVIATION_COEFFICIENT, DISK_STROUHAL,
     DISK_TUMBLING_GLIDE, MAX_TURN_RATE, ORBIT_SPEED_RATIO, TUMBLING_D1, TUMBLING_D2,
     TUMBLING_RATE_COEFFICIENT,
+};
+pub use descent_speeds::{
+    model_descent, APW_CHAOTIC_DESCENT, APW_FLUTTER_DESCENT, APW_TUMBLING_DESCENT,
+    BROADSIDE_DESCENT,
 };
 pub use error::{MarkovError, SynthesisError};
 pub use fall_params::{FallParams, MIN_MIX_SHARE};

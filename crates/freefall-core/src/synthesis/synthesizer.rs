@@ -11,7 +11,8 @@
 //! 4. Each piece is built from stored segments chosen by the search tree (glide side per
 //!    turning point) and by feature-vector direction, then placed in world space with the
 //!    real Ω and horizontal size of [`super::amplitude`] and the vertical scale that makes
-//!    the mean descent speed exactly U over every segment.
+//!    each segment descend at its piece's mean speed: the APW model's speed of that motion,
+//!    scaled so the whole fall descends at U on average ([`super::descent_speeds`]).
 //! 5. The motion graph blends every joint (C0/C1); the poses are sampled at a fixed rate
 //!    until the body reaches y = 0, and the rotation is faded to lying flat over the last
 //!    moment before touchdown.
@@ -44,6 +45,7 @@ use glam::{DVec3, Quat, Vec3};
 use rand::{Rng, RngExt};
 
 use super::amplitude::{self, Extent};
+use super::descent_speeds::piece_descent_speeds;
 use super::error::SynthesisError;
 use super::fall_params::FallParams;
 use super::landing_distances::{ClassGaussian, LANDING_CLASSES};
@@ -297,6 +299,24 @@ impl<'a> Synthesizer<'a> {
                 };
             }
             cursor.drift_direction = drift_direction(regime, &cursor, &mut rng);
+            // The rest of the fall shares out what is left of its h / U in the APW model's
+            // proportions ([`piece_descent_speeds`]), so a piece that overshot its share of
+            // the height (it ends on a whole segment) does not shorten the fall.
+            let left = f64::from(cursor.position.y).max(0.0);
+            let time_left = release.height / params.descent_speed - cursor.time;
+            let mean_left = if time_left > 0.0 {
+                (left / time_left).clamp(0.5 * params.descent_speed, 2.0 * params.descent_speed)
+            } else {
+                params.descent_speed
+            };
+            let planned: f64 = targets[j.min(targets.len())..].iter().sum();
+            let descent = piece_descent_speeds(
+                &sequence[j..],
+                &targets[j.min(targets.len())..],
+                left.max(planned + 1e-9),
+                mean_left,
+                params.apw_inertia,
+            )[0];
             let piece_start = cursor.time;
             let piece_origin = cursor.position;
             let mut descended = 0.0;
@@ -316,7 +336,8 @@ impl<'a> Synthesizer<'a> {
                     );
                 }
                 first_segment = false;
-                let placement = self.place(regime, &scale, reseat, params, &cursor, &mut rng)?;
+                let placement =
+                    self.place(regime, &scale, reseat, params, descent, &cursor, &mut rng)?;
                 let (end_pos, end_rot) = placement.raw_pose(&self.segments, placement.end());
                 let v = placement.end_velocity(&self.segments);
                 let horizontal = Vec3::new(v.x, 0.0, v.z);
@@ -359,13 +380,16 @@ impl<'a> Synthesizer<'a> {
         Ok(self.sample(&graph, pieces, rate_budget))
     }
 
-    /// Chooses the next stored segment and places it after `cursor`.
+    /// Chooses the next stored segment and places it after `cursor`, descending at `descent`
+    /// m/s on average.
+    #[allow(clippy::too_many_arguments)]
     fn place<R: Rng + ?Sized>(
         &self,
         regime: Regime,
         scale: &amplitude::MotionScale,
         reseat: Quat,
         params: &FallParams,
+        descent: f64,
         cursor: &Cursor,
         rng: &mut R,
     ) -> Result<Placement, SynthesisError> {
@@ -376,10 +400,10 @@ impl<'a> Synthesizer<'a> {
         };
         // The wanted feature-vector direction in normalised units (x: glide, y: down).
         let wanted = match scale.extent {
-            // One glide spans 2 units across and descends U·π/Ω, i.e. π U / (Ω h) units.
+            // One glide spans 2 units across and descends v·π/Ω, i.e. π v / (Ω h) units.
             Extent::Swing { half_width, .. } => Some(Vec3::new(
                 2.0 * sign,
-                -(std::f64::consts::PI * params.descent_speed / (scale.omega * half_width)) as f32,
+                -(std::f64::consts::PI * descent / (scale.omega * half_width)) as f32,
                 0.0,
             )),
             Extent::Drift { slope } if regime == Regime::Tumbling => {
@@ -408,18 +432,23 @@ impl<'a> Synthesizer<'a> {
         }
         let u = params.descent_speed;
         // No stored motion turns faster than MAX_TURN_RATE tumbling rates: a segment whose
-        // peak would is played slower (its mean descent stays U through s_v below).
+        // peak would is played slower (its mean descent stays `descent` through s_v below).
         let (peak_turn, peak_side) = self.segments.peak_rates(index).unwrap_or((0.0, 0.0));
         let tumbling_rate = amplitude::TUMBLING_RATE_COEFFICIENT * u / params.width;
-        let omega = if peak_turn > 0.0 {
-            scale
-                .omega
-                .min(amplitude::MAX_TURN_RATE * tumbling_rate / f64::from(peak_turn))
+        // A steady descent's residual wobble has no frequency of its own: its half turn is
+        // played faster as it descends faster, so one segment spans the same height.
+        let base = if regime == Regime::SteadyDescent {
+            scale.omega * descent / u
         } else {
             scale.omega
         };
+        let omega = if peak_turn > 0.0 {
+            base.min(amplitude::MAX_TURN_RATE * tumbling_rate / f64::from(peak_turn))
+        } else {
+            base
+        };
         let duration = f64::from(info.duration) / omega;
-        let s_v = (u * duration / f64::from(-v.y)) as f32;
+        let s_v = (descent * duration / f64::from(-v.y)) as f32;
         let v_h = Vec3::new(v.x, 0.0, v.z).length();
         let yaw_planar = Quat::from_rotation_y(cursor.heading);
         // The piece's centre drifts (Fig 4.5's deviation); a tumbling segment carries its
@@ -427,7 +456,7 @@ impl<'a> Synthesizer<'a> {
         let drift = match scale.extent {
             Extent::Drift { .. } if regime == Regime::Tumbling && v_h > 1e-4 => Vec3::ZERO,
             Extent::Drift { slope } | Extent::Swing { slope, .. } | Extent::Orbit { slope, .. } => {
-                cursor.drift_direction * (slope * u) as f32
+                cursor.drift_direction * (slope * descent) as f32
             }
         };
         let s_h = match scale.extent {
@@ -456,7 +485,7 @@ impl<'a> Synthesizer<'a> {
                 }
             }
             Extent::Drift { slope } if regime == Regime::Tumbling && v_h > 1e-4 => {
-                (slope * u * duration) as f32 / v_h
+                (slope * descent * duration) as f32 / v_h
             }
             Extent::Drift { .. } => {
                 // Steady descent: the stored segment's residual circle is kept as a wobble
@@ -807,7 +836,7 @@ mod tests {
             let (p, q) = t.pose(t.duration() + 1.0);
             assert_eq!(p.y, 0.0);
             assert!((q * Vec3::Y).y.abs() > 0.999, "not flat: {q:?}");
-            // Mean descent speed is U on every segment: duration ≈ h / U.
+            // A fall descends at U on average (its pieces share it out): duration ≈ h / U.
             let expected = 1.25 / 0.8;
             assert_close!(t.duration(), expected, rel = 0.1, "{}", t.duration());
         }
