@@ -1,6 +1,6 @@
 //! The runtime's tables and per-slot configuration as plain `Pod` data, for a GPU backend
 //! that advances the petals itself (the viewer's WGSL compute pass): [`PetalField::gpu_tables`]
-//! and the frame-time slicing of [`PetalField::step`] as a standalone [`SubStepClock`].
+//! (the frame-time slicing of [`PetalField::step`] is [`super::SubStepClock`]).
 //!
 //! Nothing here depends on a graphics API. Every record is `#[repr(C)]`, made of 4-byte
 //! words, 16-byte multiples in size, so a WGSL `array<T>` of the matching struct reads it
@@ -9,23 +9,17 @@
 //!
 //! The GPU side starts from an empty field at time 0 (as after [`PetalField::reset`]) and
 //! must reproduce, per sub-step: the spawns of every emitter (round-robin over its slots,
-//! [`SPAWN_PROBE`] slots probed, the soft cap, the owed-spawn accumulator), each spawn's
+//! [`super::SPAWN_PROBE`] slots probed, the soft cap, the owed-spawn accumulator), each spawn's
 //! draws from the counter-based SplitMix64 stream keyed by (seed, slot, spawn count), and the
 //! per-petal update of `step.rs` (wind refresh, pose playback, tilt, landing, rest, fade).
 
 use bytemuck::{Pod, Zeroable};
 
-use super::config::{FieldConfig, TimeStepping};
 use super::emitter::EmitterArea;
-use super::error::RuntimeError;
 use super::field::PetalField;
 use super::motion_library::MotionLibrary;
-use super::rng::mix64;
+use super::rng::seed_key;
 use crate::wind::GpuWind;
-
-/// How many slots past an emitter's round-robin cursor a spawn looks at for a free one
-/// (the same constant the CPU runtime uses).
-pub const SPAWN_PROBE: u32 = 64;
 
 /// One pose sample: offset from the motion's start (metres) and a unit quaternion
 /// `[x, y, z, w]`; 32 bytes (`offset` is a WGSL `vec3<f32>` followed by one pad word).
@@ -190,7 +184,7 @@ impl PetalField {
     /// # Ok::<(), freefall_core::runtime::RuntimeError>(())
     /// ```
     pub fn gpu_tables(&self) -> GpuTables {
-        let lib = &self.library;
+        let lib = self.motions();
         let poses = lib
             .clips
             .iter()
@@ -226,7 +220,7 @@ impl PetalField {
             .collect();
         let mut mix = Vec::new();
         let emitters = self
-            .emitters
+            .emitter_states()
             .iter()
             .map(|e| {
                 let mix_first = mix.len() as u32;
@@ -261,8 +255,8 @@ impl PetalField {
                 }
             })
             .collect::<Vec<_>>();
-        let c = &self.config;
-        let key = mix64(c.seed ^ 0x6A09_E667_F3BC_C909);
+        let c = self.config();
+        let key = seed_key(c.seed);
         let field = GpuFieldParams {
             seed_key: [key as u32, (key >> 32) as u32],
             capacity: self.capacity() as u32,
@@ -283,7 +277,7 @@ impl PetalField {
             kinds,
             emitters,
             mix,
-            wind: self.wind.air().gpu_wind(),
+            wind: self.wind().gpu_wind(),
         }
     }
 
@@ -291,11 +285,12 @@ impl PetalField {
     /// nothing pending, every slot free and never used. A GPU backend that starts from an
     /// empty field checks this instead of dropping state it cannot carry over.
     pub fn is_pristine(&self) -> bool {
-        self.time == 0.0
-            && self.pending == 0.0
-            && self.substeps == 0
-            && self.kicks.is_empty()
-            && self.spawn_counts.iter().all(|&c| c == 0)
+        let clock = self.clock();
+        clock.time() == 0.0
+            && clock.pending_time() == 0.0
+            && clock.substeps() == 0
+            && !self.has_kicks()
+            && self.spawn_counts().iter().all(|&c| c == 0)
     }
 }
 
@@ -310,119 +305,9 @@ fn pose_sample(lib: &MotionLibrary, index: u32) -> GpuPose {
     }
 }
 
-/// The sub-steps one call of [`SubStepClock::advance`] asks for.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SubSteps {
-    /// How many sub-steps to run (0 when the time owed is less than one sub-step).
-    pub count: u32,
-    /// Length of each, seconds.
-    pub h: f32,
-    /// Field time at the start of the first, seconds.
-    pub start_time: f64,
-    /// Index of the first sub-step since the start (staggers the wind refresh).
-    pub start_index: u64,
-}
-
-impl SubSteps {
-    /// Field time at the start of sub-step `k` (0-based) of this call, summed in f64 as
-    /// [`PetalField::step`] sums it (bit-identical).
-    pub fn time(&self, k: u32) -> f64 {
-        let mut t = self.start_time;
-        for _ in 0..k {
-            t += self.h as f64;
-        }
-        t
-    }
-}
-
-/// The frame-time slicing of [`PetalField::step`] on its own: the accumulator of
-/// [`TimeStepping::Fixed`] (or the equal split of [`TimeStepping::PerFrame`]) and the
-/// stall rule, with the field time and sub-step count it implies. A GPU backend runs one of
-/// these on the CPU to decide how many sub-steps to dispatch per frame, so that it slices
-/// time exactly as the CPU runtime does.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SubStepClock {
-    stepping: TimeStepping,
-    max_substep: f32,
-    max_substeps: u32,
-    pending: f64,
-    time: f64,
-    substeps: u64,
-}
-
-impl SubStepClock {
-    /// A clock at time 0 for `config`'s stepping.
-    pub fn new(config: &FieldConfig) -> Self {
-        SubStepClock {
-            stepping: config.stepping,
-            max_substep: config.max_substep,
-            max_substeps: config.max_substeps,
-            pending: 0.0,
-            time: 0.0,
-            substeps: 0,
-        }
-    }
-
-    /// Takes one frame of `dt` seconds and returns the sub-steps to run, advancing the
-    /// clock past them.
-    ///
-    /// # Errors
-    /// [`RuntimeError::InvalidTimeStep`] for a negative or non-finite `dt` (the clock is
-    /// unchanged).
-    pub fn advance(&mut self, dt: f32) -> Result<SubSteps, RuntimeError> {
-        if !(dt.is_finite() && dt >= 0.0) {
-            return Err(RuntimeError::InvalidTimeStep(dt));
-        }
-        let none = SubSteps {
-            count: 0,
-            h: self.max_substep,
-            start_time: self.time,
-            start_index: self.substeps,
-        };
-        if dt == 0.0 {
-            return Ok(none);
-        }
-        let (count, h) =
-            self.stepping
-                .slice(dt, self.max_substep, self.max_substeps, &mut self.pending);
-        let steps = SubSteps {
-            count,
-            h,
-            start_time: self.time,
-            start_index: self.substeps,
-        };
-        for _ in 0..count {
-            self.time += h as f64;
-            self.substeps += 1;
-        }
-        Ok(steps)
-    }
-
-    /// Field time, seconds (as [`PetalField::time`]).
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
-    /// Frame time received but not run yet, seconds (as [`PetalField::pending_time`]).
-    pub fn pending_time(&self) -> f64 {
-        self.pending
-    }
-
-    /// Sub-steps run since the start.
-    pub fn substeps(&self) -> u64 {
-        self.substeps
-    }
-
-    /// Back to time 0 with nothing pending.
-    pub fn reset(&mut self) {
-        self.pending = 0.0;
-        self.time = 0.0;
-        self.substeps = 0;
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::config::{FieldConfig, TimeStepping};
     use super::super::emitter::EmitterConfig;
     use super::*;
     use glam::Vec3;
@@ -441,33 +326,6 @@ mod tests {
     }
 
     #[test]
-    fn the_clock_slices_time_as_the_field_does() {
-        for stepping in [TimeStepping::Fixed, TimeStepping::PerFrame] {
-            let mut f = field(stepping);
-            let mut clock = SubStepClock::new(f.config());
-            // Ordinary frames, a stall (more than max_substeps owed) and a zero frame.
-            for (i, dt) in [0.016, 0.017, 0.0, 0.5, 0.001, 0.033, 0.2, 0.0167]
-                .into_iter()
-                .cycle()
-                .take(40)
-                .enumerate()
-            {
-                let before = clock.time();
-                let steps = clock.advance(dt).unwrap();
-                f.step(dt).unwrap();
-                assert_eq!(steps.start_time, before, "frame {i}");
-                assert_eq!(steps.time(steps.count), clock.time(), "frame {i}");
-                assert_eq!(clock.time(), f.time(), "frame {i}");
-                assert_eq!(clock.pending_time(), f.pending_time(), "frame {i}");
-            }
-        }
-        let mut clock = SubStepClock::new(field(TimeStepping::Fixed).config());
-        assert!(clock.advance(f32::NAN).is_err());
-        assert!(clock.advance(-1.0).is_err());
-        assert_eq!(clock.time(), 0.0);
-    }
-
-    #[test]
     fn the_tables_are_the_library_and_the_config() {
         let mut f = field(TimeStepping::Fixed);
         let t = f.gpu_tables();
@@ -477,7 +335,7 @@ mod tests {
         assert_eq!(t.poses.len() as u32, last.first + last.intervals + 1);
         // The table reproduces the library's own poses at the sample points, and each
         // clip's last sample is its loop offset.
-        for (c, lib) in t.clips.iter().zip(&f.library.clips) {
+        for (c, lib) in t.clips.iter().zip(&f.motions().clips) {
             assert_eq!(c.duration, lib.duration);
             assert_eq!(
                 t.poses[(c.first + c.intervals) as usize].offset,
@@ -490,7 +348,7 @@ mod tests {
         assert_eq!(t.mix[0].cumulative, 0.25);
         assert_eq!(t.mix[1].cumulative, f32::INFINITY);
         assert_eq!(t.field.count_alive, 1);
-        let key = mix64(3 ^ 0x6A09_E667_F3BC_C909);
+        let key = super::super::rng::mix64(3 ^ 0x6A09_E667_F3BC_C909);
         assert_eq!(t.field.seed_key, [key as u32, (key >> 32) as u32]);
         assert!(f.is_pristine());
         f.step(0.1).unwrap();

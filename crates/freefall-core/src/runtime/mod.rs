@@ -9,7 +9,10 @@
 //!   or the spectral [`crate::wind::WindField`]).
 //! - [`PetalField`]: `new`, `step(dt)`, `instances()`; per-petal control ([`Burst`],
 //!   [`PetalField::kill`], emitter setters), queries ([`Phase`], [`Petal`], nearest airborne
-//!   petal) and snapshots (`Clone`).
+//!   petal) and snapshots (`Clone`). Its code is the `field` module; the per-petal update of
+//!   a sub-step is the `kernel` module, which knows nothing of the field: a scalar
+//!   specification, one petal per call, and the fast lane-group kernel every field runs,
+//!   held to the same bits by the tests.
 //! - [`GpuTables`] ([`PetalField::gpu_tables`]) and [`SubStepClock`]: the tables, configuration
 //!   and frame-time slicing as plain data for a GPU backend (the viewer's compute update).
 //! - [`PetalMesh`]: the unit-length cupped sheet each [`Instance`] draws, and
@@ -22,44 +25,34 @@
 //!
 //! World frame everywhere: right-handed, y up; SI units (metres, seconds, m/s, radians).
 
-mod burst;
 mod config;
-mod contact;
-mod control;
 mod emitter;
 mod error;
 mod field;
-mod fluid;
 mod gpu_tables;
 mod instance;
+mod kernel;
 mod motion_library;
 mod petal_mesh;
-mod query;
 mod rng;
-mod snapshot;
-mod state;
-mod step;
-#[cfg(test)]
-mod step_reference;
-mod surroundings;
 mod synthesized;
-mod tilt;
 
-pub use burst::Burst;
 pub use config::{FieldConfig, OrientationNoise, TimeStepping};
-pub use control::Removal;
 pub use emitter::{EmitterArea, EmitterConfig};
 pub use error::RuntimeError;
-pub use field::{PetalField, MAX_TOTAL_BUDGET};
+pub use field::burst::Burst;
+pub use field::clock::{SubStepClock, SubSteps};
+pub use field::control::Removal;
+pub use field::query::{Petal, Phase};
+pub use field::{PetalField, MAX_TOTAL_BUDGET, SPAWN_PROBE};
 pub use gpu_tables::{
-    GpuClip, GpuEmitter, GpuFieldParams, GpuKind, GpuMixEntry, GpuPose, GpuTables, SubStepClock,
-    SubSteps, GPU_AREA_BOX, GPU_AREA_DISK, SPAWN_PROBE,
+    GpuClip, GpuEmitter, GpuFieldParams, GpuKind, GpuMixEntry, GpuPose, GpuTables, GPU_AREA_BOX,
+    GPU_AREA_DISK,
 };
 pub use instance::{Instance, InstanceTransform};
+pub use kernel::world::ColliderHandle;
 pub use motion_library::{
     MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
 };
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex, REST_CLEARANCE};
-pub use query::{Petal, Phase};
-pub use surroundings::ColliderHandle;
 pub use synthesized::{SynthesizedFalls, LANDING_TRIM};

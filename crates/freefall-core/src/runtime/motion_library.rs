@@ -16,6 +16,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Quat, Vec3, Vec4};
 
 use super::error::RuntimeError;
+use super::kernel::lanes::small_whole_to_u32;
 use super::rng::SpawnRng;
 use crate::wind::Medium;
 
@@ -431,7 +432,7 @@ impl MotionLibrary {
     /// in [0, duration), the rotation not yet normalised (the kernel does that lane-wide).
     /// The same lookup and the same bits as [`MotionLibrary::pose`]'s lerps, read from one
     /// [`PoseSpan`].
-    #[cfg(test)]
+    #[inline]
     pub(crate) fn pose_lerp(&self, clip: &Clip, t: f32) -> (Vec4, Vec4) {
         let f = t * self.sample_rate;
         // As in `pose`, through i32 (intervals < 2²⁶; f ≥ 0): a cheaper conversion on
@@ -453,7 +454,6 @@ impl MotionLibrary {
     /// saturating float-to-integer conversion per lane).
     #[inline(always)]
     pub(crate) fn pose_lerp4(&self, clips: &[&Clip; 4], t: Vec4) -> ([Vec4; 4], [Vec4; 4]) {
-        const TWO_23: f32 = 8_388_608.0;
         let f = t * self.sample_rate;
         let last = Vec4::new(
             clips[0].last_interval,
@@ -463,9 +463,9 @@ impl MotionLibrary {
         );
         let i = f.trunc().min(last);
         let a = (f - i).to_array();
-        let bits = (i + Vec4::splat(TWO_23)).to_array();
+        let index = small_whole_to_u32(i);
         let lane = |j: usize| {
-            let index = (bits[j].to_bits() & ((1 << 23) - 1)) + clips[j].first_span;
+            let index = index[j] + clips[j].first_span;
             let span = &self.spans[index as usize];
             (
                 span.offset + span.offset_delta * a[j],

@@ -14,6 +14,22 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// What a field's seed is XORed with before it is mixed into every spawn stream's key (the
+/// fractional part of √2, as in SHA-2's first initial hash word: a constant with no
+/// structure).
+const SEED_SALT: u64 = 0x6A09_E667_F3BC_C909;
+
+/// What the (petal, spawn count) counter is XORed with before it is mixed (√3's, SHA-2's
+/// second word).
+const COUNTER_SALT: u64 = 0xBB67_AE85_84CA_A73B;
+
+/// The seed part of every spawn stream's key: the same for all petals of a field, so a GPU
+/// backend computes it once.
+#[inline]
+pub(crate) fn seed_key(seed: u64) -> u64 {
+    mix64(seed ^ SEED_SALT)
+}
+
 /// A stream of uniform draws keyed by (seed, petal, spawn count).
 #[derive(Clone, Debug)]
 pub(crate) struct SpawnRng {
@@ -23,8 +39,7 @@ pub(crate) struct SpawnRng {
 impl SpawnRng {
     /// The stream for the `spawn`-th spawn of petal `petal` in a field seeded with `seed`.
     pub(crate) fn new(seed: u64, petal: u32, spawn: u32) -> Self {
-        let key = mix64(seed ^ 0x6A09_E667_F3BC_C909)
-            ^ mix64(((petal as u64) << 32 | spawn as u64) ^ 0xBB67_AE85_84CA_A73B);
+        let key = seed_key(seed) ^ mix64(((petal as u64) << 32 | spawn as u64) ^ COUNTER_SALT);
         SpawnRng { state: mix64(key) }
     }
 

@@ -11,40 +11,14 @@
 //! 1·10⁻⁵, i.e. the rotations by less than 2·10⁻⁵ rad (`matches_the_wind_module`).
 //!
 //! The forms are generic over [`Real`], so the kernel evaluates them four gusts at a time
-//! ([`gust_tilt4`], one SSE register per quantity) with the same operations in the same
-//! order as the one-gust `gust_tilt` (test-only): the same bits per lane.
+//! ([`gust_tilt4`], one lane group per quantity) with the same operations in the same
+//! order as the one-gust [`gust_tilt`]: the same bits per lane.
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Sub};
 
 use glam::Vec4;
 
-/// The arithmetic of the tilt forms: one value (`f32`) or four (`Vec4`). Each operation
-/// is the same IEEE operation per lane.
-pub(crate) trait Real:
-    Copy
-    + Add<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Add<f32, Output = Self>
-    + Mul<f32, Output = Self>
-{
-    /// Clamped to [lo, hi]; for finite values (the two forms differ on NaN).
-    fn clamp_to(self, lo: f32, hi: f32) -> Self;
-}
-
-impl Real for f32 {
-    #[inline]
-    fn clamp_to(self, lo: f32, hi: f32) -> f32 {
-        self.clamp(lo, hi)
-    }
-}
-
-impl Real for Vec4 {
-    #[inline]
-    fn clamp_to(self, lo: f32, hi: f32) -> Vec4 {
-        self.max(Vec4::splat(lo)).min(Vec4::splat(hi))
-    }
-}
+use super::lanes::Real;
 
 /// Largest argument the rational form is evaluated at: it reaches 1 at x ≈ 6.298, and
 /// tanh(6.3) = 1 − 6.7·10⁻⁶, so everything beyond is 1.
@@ -92,9 +66,8 @@ where
 /// The eq 5.11 tilt for gust `gust`: rotation by W·tanh(|gust|/reference_speed) about
 /// up × gust (`max_angle` = W in [0, π/2], `reference_speed` > 0). Identity when the gust
 /// has no horizontal part. Returned as `[x, z, w]`: a rotation about a horizontal axis has
-/// no y component. The kernel uses [`gust_tilt4`]; this is its reference.
+/// no y component. The scalar kernel uses this, the fast one [`gust_tilt4`].
 #[inline]
-#[cfg(test)]
 pub(crate) fn gust_tilt(gust: glam::Vec3, reference_speed: f32, max_angle: f32) -> [f32; 3] {
     let horizontal = (gust.x * gust.x + gust.z * gust.z).sqrt();
     if horizontal <= 1e-12 {
@@ -107,8 +80,9 @@ pub(crate) fn gust_tilt(gust: glam::Vec3, reference_speed: f32, max_angle: f32) 
     [gust.z * k, -gust.x * k, c]
 }
 
-/// `gust_tilt` (test-only) for four gusts at once, given by their components (`gx`, `gy`, `gz`, finite):
-/// the `[x, z, w]` of each lane's tilt, bit for bit what `gust_tilt` (test-only) gives for that gust.
+/// [`gust_tilt`] for four gusts at once, given by their components (`gx`, `gy`, `gz`,
+/// finite): the `[x, z, w]` of each lane's tilt, bit for bit what [`gust_tilt`] gives for
+/// that gust.
 #[inline]
 pub(crate) fn gust_tilt4(
     [gx, gy, gz]: [Vec4; 3],
@@ -130,8 +104,8 @@ pub(crate) fn gust_tilt4(
     ]
 }
 
-/// The quaternion of a `[x, z, w]` tilt from `gust_tilt` (test-only) (the reference kernel and the
-/// tests; the real kernel multiplies by the three components directly).
+/// The quaternion of a `[x, z, w]` tilt from [`gust_tilt`] (for the tests; the kernels
+/// multiply by the three components directly).
 #[inline]
 #[cfg(test)]
 pub(crate) fn tilt_quat(tilt: [f32; 3]) -> glam::Quat {

@@ -9,26 +9,34 @@
 //! spawning, the contact rules and the other cold code read and write, one petal at a time,
 //! through [`Petals`].
 
-use std::ops::{Add, Mul, Neg, Sub};
-
 use glam::{Quat, Vec3};
 
-use super::instance::Instance;
+use super::lanes::LANES;
+use super::pose::yaw_rotate_xz;
+use crate::runtime::instance::Instance;
 
-/// Lifecycle phase of a petal slot (its own one-byte stream).
-pub(crate) mod phase {
+/// Lifecycle phase of a slot: one byte per slot in its own stream, which the cold code
+/// scans and the fast kernel reads four slots at a time ([`super::lanes::phase_lanes`]).
+///
+/// The public [`crate::runtime::Phase`] is this without [`Life::Lifted`], a state no one
+/// outside a sub-step sees.
+#[repr(u8)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum Life {
     /// Free slot, invisible, waiting for its emitter.
-    pub(crate) const DEAD: u8 = 0;
+    #[default]
+    Free = 0,
     /// Airborne: plays its motion, carried by the wind.
-    pub(crate) const FALLING: u8 = 1;
+    Falling = 1,
     /// Landed, lying flat at full opacity.
-    pub(crate) const RESTING: u8 = 2;
-    /// Fading out (after resting, or after `max_flight_time` in the air).
-    pub(crate) const FADING: u8 = 3;
+    Resting = 2,
+    /// Fading out (after resting, or after `max_flight_time` in the air). `Resting` with
+    /// its lowest bit set, which [`super::lanes::settled_lanes`] relies on.
+    Fading = 3,
     /// Picked up by the wind in this sub-step (its hold carries the lift velocity): the
-    /// field turns it into `FALLING` with a kick right after the kernel, so no one outside
+    /// field turns it into `Falling` with a kick right after the kernel, so no one outside
     /// the sub-step sees it.
-    pub(crate) const LIFTED: u8 = 4;
+    Lifted = 4,
 }
 
 /// Where a petal is in its motion: 16 bytes.
@@ -73,20 +81,6 @@ impl Placement {
     }
 }
 
-/// Rotates `(x, z)` about +y by the yaw ψ given as `s` = sin ψ/2 and `c` = cos ψ/2: for one
-/// petal (`f32`) or four lanes (`Vec4`), with the same operations in the same order, so a
-/// lane gets the bits of the one-petal form.
-#[inline(always)]
-pub(crate) fn yaw_rotate_xz<T>(s: T, c: T, x: T, z: T) -> (T, T)
-where
-    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T>,
-{
-    let cos = c * c - s * s;
-    // sin ψ = 2 s c; s + s is 2 s exactly.
-    let sin = (s + s) * c;
-    (cos * x + sin * z, -sin * x + cos * z)
-}
-
 /// The wind a petal holds between refreshes: 24 bytes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct WindHold {
@@ -105,14 +99,10 @@ impl WindHold {
         tilt: [0.0; 3],
     };
 
-    /// Whether this hold must be refreshed before use: w is +0.0, the bits of
-    /// [`WindHold::STALE`] (an integer compare; no hold is ever given w = −0.0). The kernel
-    /// tests four lanes of a [`Quad`] at a time (a float compare with zero: the same test,
-    /// as w is never −0.0).
+    /// Whether this hold must be refreshed before use ([`super::lanes::is_stale`]).
     #[inline]
-    #[cfg(test)]
     pub(crate) fn is_stale(&self) -> bool {
-        self.tilt[2].to_bits() == 0
+        super::lanes::is_stale(self.tilt[2])
     }
 }
 
@@ -130,25 +120,25 @@ impl Default for WindHold {
 #[repr(C, align(16))]
 pub(crate) struct Quad {
     /// [`Cursor::clip`].
-    pub(crate) clip: [u32; 4],
+    pub(crate) clip: [u32; LANES],
     /// [`Cursor::t`].
-    pub(crate) t: [f32; 4],
+    pub(crate) t: [f32; LANES],
     /// [`Cursor::rate`].
-    pub(crate) rate: [f32; 4],
+    pub(crate) rate: [f32; LANES],
     /// [`Cursor::size`].
-    pub(crate) size: [f32; 4],
+    pub(crate) size: [f32; LANES],
     /// [`Placement::base`], x, y and z.
-    pub(crate) base: [[f32; 4]; 3],
+    pub(crate) base: [[f32; LANES]; 3],
     /// [`Placement::yaw_sin_half`].
-    pub(crate) yaw_sin_half: [f32; 4],
+    pub(crate) yaw_sin_half: [f32; LANES],
     /// [`Placement::yaw_cos_half`].
-    pub(crate) yaw_cos_half: [f32; 4],
+    pub(crate) yaw_cos_half: [f32; LANES],
     /// [`Placement::timer`].
-    pub(crate) timer: [f32; 4],
+    pub(crate) timer: [f32; LANES],
     /// [`WindHold::velocity`], x, y and z.
-    pub(crate) wind: [[f32; 4]; 3],
+    pub(crate) wind: [[f32; LANES]; 3],
     /// [`WindHold::tilt`]: x, z and w.
-    pub(crate) tilt: [[f32; 4]; 3],
+    pub(crate) tilt: [[f32; LANES]; 3],
 }
 
 const _: () = assert!(std::mem::size_of::<Quad>() == 256);
@@ -230,7 +220,7 @@ pub(crate) struct Petals {
 impl Petals {
     /// Number of quads for `n` slots.
     fn quads_for(n: usize) -> usize {
-        n.div_ceil(4)
+        n.div_ceil(LANES)
     }
 
     /// State for `n` free slots, or `None` if the memory is not there.
@@ -254,23 +244,23 @@ impl Petals {
     /// Slot `i`'s cursor.
     #[inline]
     pub(crate) fn cursor(&self, i: usize) -> Cursor {
-        self.quads[i / 4].cursor(i % 4)
+        self.quads[i / LANES].cursor(i % LANES)
     }
 
     /// Sets slot `i`'s cursor.
     pub(crate) fn set_cursor(&mut self, i: usize, c: &Cursor) {
-        self.quads[i / 4].set_cursor(i % 4, c);
+        self.quads[i / LANES].set_cursor(i % LANES, c);
     }
 
     /// Slot `i`'s placement.
     #[inline]
     pub(crate) fn placement(&self, i: usize) -> Placement {
-        self.quads[i / 4].placement(i % 4)
+        self.quads[i / LANES].placement(i % LANES)
     }
 
     /// Sets slot `i`'s placement.
     pub(crate) fn set_placement(&mut self, i: usize, p: &Placement) {
-        self.quads[i / 4].set_placement(i % 4, p);
+        self.quads[i / LANES].set_placement(i % LANES, p);
     }
 
     /// Changes slot `i`'s placement with `f`.
@@ -282,12 +272,12 @@ impl Petals {
 
     /// Slot `i`'s wind hold.
     pub(crate) fn hold(&self, i: usize) -> WindHold {
-        self.quads[i / 4].hold(i % 4)
+        self.quads[i / LANES].hold(i % LANES)
     }
 
     /// Sets slot `i`'s wind hold.
     pub(crate) fn set_hold(&mut self, i: usize, h: &WindHold) {
-        self.quads[i / 4].set_hold(i % 4, h);
+        self.quads[i / LANES].set_hold(i % LANES, h);
     }
 
     /// Quads allocated (tests of constant memory).
@@ -301,15 +291,15 @@ impl Petals {
     pub(crate) fn remove(&mut self, len: usize, at: usize, n: usize) {
         for from in at + n..len {
             let to = from - n;
-            let src = self.quads[from / 4];
-            self.quads[to / 4].copy_lane(to % 4, &src, from % 4);
+            let src = self.quads[from / LANES];
+            self.quads[to / LANES].copy_lane(to % LANES, &src, from % LANES);
         }
         let left = len - n;
         self.quads.truncate(Self::quads_for(left));
         // The unused lanes of the last quad are free, as after `try_new`.
         let free = Quad::default();
-        for i in left..Self::quads_for(left) * 4 {
-            self.quads[i / 4].copy_lane(i % 4, &free, 0);
+        for i in left..Self::quads_for(left) * LANES {
+            self.quads[i / LANES].copy_lane(i % LANES, &free, 0);
         }
     }
 
@@ -324,12 +314,12 @@ impl Petals {
         // Move slots at.. up by `extra`, last first, then free the gap.
         for i in (at..len).rev() {
             let (to, from) = (i + extra, i);
-            let src = self.quads[from / 4];
-            self.quads[to / 4].copy_lane(to % 4, &src, from % 4);
+            let src = self.quads[from / LANES];
+            self.quads[to / LANES].copy_lane(to % LANES, &src, from % LANES);
         }
         let free = Quad::default();
         for i in at..at + extra {
-            self.quads[i / 4].copy_lane(i % 4, &free, 0);
+            self.quads[i / LANES].copy_lane(i % LANES, &free, 0);
         }
         Some(())
     }

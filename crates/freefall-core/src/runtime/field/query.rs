@@ -5,10 +5,10 @@ use std::ops::Range;
 
 use glam::Vec3;
 
-use super::error::RuntimeError;
-use super::field::PetalField;
-use super::motion_library::PetalKindId;
-use super::state::phase;
+use super::PetalField;
+use crate::runtime::error::RuntimeError;
+use crate::runtime::kernel::state::Life;
+use crate::runtime::motion_library::PetalKindId;
 
 /// Lifecycle phase of a slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -26,12 +26,14 @@ pub enum Phase {
 }
 
 impl Phase {
-    fn from_raw(raw: u8) -> Phase {
-        match raw {
-            phase::FALLING => Phase::Falling,
-            phase::RESTING => Phase::Resting,
-            phase::FADING => Phase::Fading,
-            _ => Phase::Free,
+    /// The phase a slot of the kernel's phase `life` shows ([`Life::Lifted`] lasts only
+    /// within a sub-step, and is never seen here).
+    fn of(life: Life) -> Phase {
+        match life {
+            Life::Falling | Life::Lifted => Phase::Falling,
+            Life::Resting => Phase::Resting,
+            Life::Fading => Phase::Fading,
+            Life::Free => Phase::Free,
         }
     }
 }
@@ -55,7 +57,7 @@ impl PetalField {
     /// Phase of `slot`.
     pub fn phase(&self, slot: usize) -> Result<Phase, RuntimeError> {
         self.check_slot(slot)?;
-        Ok(Phase::from_raw(self.phases[slot]))
+        Ok(Phase::of(self.phases[slot]))
     }
 
     /// The petal in `slot`, or `None` when the slot is free.
@@ -68,7 +70,7 @@ impl PetalField {
             phase,
             emitter: self.emitter_of(slot)?,
             kind: self.slot_kinds[slot] as PetalKindId,
-            age: self.time - self.born[slot],
+            age: self.clock.time() - self.born[slot],
             position: Vec3::from_array(self.instances[slot].position),
         }))
     }
@@ -114,7 +116,7 @@ impl PetalField {
             .iter()
             .zip(&self.instances)
             .enumerate()
-            .filter(|(_, (&p, _))| p == phase::FALLING)
+            .filter(|(_, (&p, _))| p == Life::Falling)
             .map(|(i, (_, inst))| (i, Vec3::from_array(inst.position)))
     }
 

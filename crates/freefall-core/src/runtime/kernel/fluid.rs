@@ -3,9 +3,41 @@
 
 use glam::Vec3;
 
-use super::state::phase;
-use super::step::{Chunk, SubStep, BATCH};
-use crate::wind::{Medium, WindSample};
+use super::state::Life;
+use super::{Chunk, SubStep, BATCH};
+use crate::wind::{Medium, WindSample, WindSource};
+
+/// The height a petal's wind is measured from, for a petal of phase `life` and instance
+/// scale `scale` over ground of height `ground`: the ground itself (a log law over hills
+/// follows them; the same ground the petals land on), except for a resting petal sampled
+/// for pick-up. That one lies at height 0, where the log law is calm: it feels the wind
+/// one petal length above the ground instead, the wind over it (docs/physics.md#pick-up).
+#[inline]
+pub(crate) fn wind_floor(step: &SubStep<'_>, life: Life, scale: f32, ground: f32) -> f32 {
+    if step.contact.pickup() && life == Life::Resting {
+        ground - scale
+    } else {
+        ground
+    }
+}
+
+/// Whether the petals playing clip `clip` are carried by the water's current (their kind's
+/// medium is water and the field has a current) rather than the air's wind.
+#[inline]
+pub(crate) fn in_water(step: &SubStep<'_>, clip: u32) -> bool {
+    let kind = step.library.clips[clip as usize].kind as usize;
+    step.current.is_some() && step.library.kinds()[kind].medium == Medium::Water
+}
+
+/// The wind source of the petals playing clip `clip`: the water's current for the water
+/// kinds, else the air's wind.
+#[inline]
+pub(crate) fn source_of<'a>(step: &SubStep<'a>, clip: u32) -> &'a dyn WindSource {
+    match step.current {
+        Some(current) if in_water(step, clip) => current,
+        _ => step.wind,
+    }
+}
 
 /// Samples the wind for the `positions` gathered from batch `b` (the due petals, in slot
 /// order, at the batch's slots `due_slots`) into `out`: all from the air's wind, then, if
@@ -17,19 +49,13 @@ pub(crate) fn sample_batch(
     positions: &[Vec3],
     out: &mut [WindSample],
 ) {
-    // The wind's height is measured from the ground under each petal (a log law over hills
-    // follows them), the same ground the petals land on. A resting petal (sampled for
-    // pick-up) lies at height 0, where the log law is calm: it feels the wind one petal
-    // length above the ground instead, the wind over it (docs/physics.md#pick-up).
     let mut ground = [0.0f32; BATCH];
     let ground = &mut ground[..positions.len().min(BATCH)];
     step.contact.world.ground_heights(positions, ground);
     if step.contact.pickup() {
         for (g, &slot) in ground.iter_mut().zip(due_slots) {
             let slot = slot as usize;
-            if b.phases[slot] == phase::RESTING {
-                *g -= b.instances[slot].scale;
-            }
+            *g = wind_floor(step, b.phases[slot], b.instances[slot].scale, *g);
         }
     }
     step.wind
@@ -43,8 +69,7 @@ pub(crate) fn sample_batch(
     let mut wet_ground = [0.0f32; BATCH];
     let mut n = 0;
     for (due, &slot) in due_slots.iter().enumerate().take(BATCH) {
-        let kind = step.library.clips[b.clip(slot as usize) as usize].kind as usize;
-        if step.library.kinds()[kind].medium == Medium::Water {
+        if in_water(step, b.clip(slot as usize)) {
             which[n] = due as u16;
             wet[n] = positions[due];
             wet_ground[n] = ground[due];

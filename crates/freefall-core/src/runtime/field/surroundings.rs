@@ -1,118 +1,16 @@
-//! What a [`PetalField`]'s petals meet: its ground and its colliders, and the methods a
-//! game sets them with. The per-petal contact rules live in `contact.rs`.
+//! The ground and colliders of a [`PetalField`]: the methods a game sets them with, and
+//! the launch of the petals the wind picked up from them. What the kernel reads of them is
+//! [`Surroundings`]; the per-petal contact rules are in the kernel's `contact`.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 use super::burst::Kick;
-use super::error::RuntimeError;
-use super::field::PetalField;
-use super::state::{phase, WindHold};
-use crate::world::{Collider, FlatGround, Ground};
-use glam::{Vec2, Vec3};
-
-/// Names a collider of a [`PetalField`] (from [`PetalField::add_collider`]) until it is
-/// removed. Handles are never reused within a field.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct ColliderHandle(u64);
-
-/// The ground and colliders of a field, with what the kernel reads of them every sub-step.
-pub(crate) struct Surroundings {
-    pub(crate) ground: Arc<dyn Ground>,
-    /// `ground.max_height()`: petals above it cannot touch the ground.
-    pub(crate) top: f32,
-    /// `ground.min_height()`: where a box emitter's sampling starts.
-    pub(crate) floor: f32,
-    /// `ground.flat_height()`: the cheap path for a level ground.
-    pub(crate) flat: Option<f32>,
-    pub(crate) colliders: Vec<(ColliderHandle, Collider)>,
-    /// The highest point of any collider's bounding sphere (−∞ without colliders): petals
-    /// above it skip the collider tests.
-    pub(crate) colliders_top: f32,
-    next: u64,
-    /// The ground or a collider changed since the last sub-step: resting and fading petals
-    /// are checked against them once.
-    pub(crate) changed: bool,
-    /// Petals the kernel lifted in the current sub-step (so the field looks for them only
-    /// when there are some).
-    pub(crate) lifted: AtomicU64,
-}
-
-impl Clone for Surroundings {
-    fn clone(&self) -> Self {
-        Surroundings {
-            ground: Arc::clone(&self.ground),
-            top: self.top,
-            floor: self.floor,
-            flat: self.flat,
-            colliders: self.colliders.clone(),
-            colliders_top: self.colliders_top,
-            next: self.next,
-            changed: self.changed,
-            lifted: AtomicU64::new(self.lifted.load(Ordering::Relaxed)),
-        }
-    }
-}
-
-impl Surroundings {
-    /// The level ground y = 0 and no colliders.
-    pub(crate) fn new() -> Self {
-        Surroundings {
-            ground: Arc::new(FlatGround::ZERO),
-            top: 0.0,
-            floor: 0.0,
-            flat: Some(0.0),
-            colliders: Vec::new(),
-            colliders_top: f32::NEG_INFINITY,
-            next: 0,
-            changed: false,
-            lifted: AtomicU64::new(0),
-        }
-    }
-
-    /// The ground's height under each of `positions`, into `out` (equal lengths): what the
-    /// wind's height above the ground is measured from
-    /// ([`crate::wind::WindSource::sample_over_ground`]).
-    #[inline]
-    pub(crate) fn ground_heights(&self, positions: &[Vec3], out: &mut [f32]) {
-        match self.flat {
-            Some(h) => out.fill(h),
-            None => {
-                for (p, o) in positions.iter().zip(out.iter_mut()) {
-                    *o = self.ground.height(Vec2::new(p.x, p.z));
-                }
-            }
-        }
-    }
-
-    fn set_ground(&mut self, ground: Arc<dyn Ground>) {
-        self.top = ground.max_height();
-        self.floor = ground.min_height();
-        self.flat = ground.flat_height();
-        self.ground = ground;
-        self.changed = true;
-    }
-
-    /// Marks the colliders changed and recomputes their common top.
-    fn colliders_changed(&mut self) {
-        self.changed = true;
-        self.colliders_top = self
-            .colliders
-            .iter()
-            .map(|(_, c)| {
-                let (centre, radius) = c.bounding_sphere();
-                centre.y + radius
-            })
-            .fold(f32::NEG_INFINITY, f32::max);
-    }
-
-    fn index(&self, handle: ColliderHandle) -> Result<usize, RuntimeError> {
-        self.colliders
-            .iter()
-            .position(|(h, _)| *h == handle)
-            .ok_or(RuntimeError::UnknownCollider(handle))
-    }
-}
+use super::PetalField;
+use crate::runtime::error::RuntimeError;
+use crate::runtime::kernel::state::{Life, WindHold};
+use crate::runtime::kernel::world::ColliderHandle;
+use crate::world::{Collider, Ground};
 
 impl PetalField {
     /// The same field on `ground` instead of the level ground y = 0.
@@ -160,11 +58,7 @@ impl PetalField {
     /// [`RuntimeError::World`] for a collider that fails [`Collider::validate`].
     pub fn add_collider(&mut self, collider: Collider) -> Result<ColliderHandle, RuntimeError> {
         collider.validate()?;
-        let handle = ColliderHandle(self.world.next);
-        self.world.next += 1;
-        self.world.colliders.push((handle, collider));
-        self.world.colliders_changed();
-        Ok(handle)
+        Ok(self.world.add(collider))
     }
 
     /// Moves or reshapes a collider (e.g. every frame for a moving one; allocation-free).
@@ -206,13 +100,13 @@ impl PetalField {
         let mut left = self.world.lifted.swap(0, Ordering::Relaxed);
         let mut from = 0;
         while left > 0 {
-            let Some(k) = self.phases[from..].iter().position(|&p| p == phase::LIFTED) else {
+            let Some(k) = self.phases[from..].iter().position(|&p| p == Life::Lifted) else {
                 break;
             };
             left -= 1;
             let i = from + k;
             from = i + 1;
-            self.phases[i] = phase::FALLING;
+            self.phases[i] = Life::Falling;
             let velocity = self.petals.hold(i).velocity;
             self.petals.set_hold(i, &WindHold::STALE);
             let cursor = self.petals.cursor(i);

@@ -1,17 +1,18 @@
 //! The kernel's contact rules: where a falling petal meets the ground or a collider it
 //! lands, rests or slides; a resting petal may be picked up by the wind, pushed by a moving
-//! collider or left without support. Called from `step.rs`; each function touches one
-//! petal only (same result on any thread count). Physics notes:
+//! collider or left without support. Called by both kernels ([`super::scalar`] and
+//! [`super::fast`]); each function touches one petal only (same result on any thread
+//! count). Physics notes:
 //! `docs/physics.md#ground-and-colliders` and `docs/physics.md#pick-up`.
 
 use std::sync::atomic::Ordering;
 
 use glam::{Quat, Vec2, Vec3};
 
-use super::instance::Instance;
-use super::state::{phase, Cursor, Placement, WindHold};
-use super::step::SubStep;
-use super::surroundings::Surroundings;
+use super::state::{Cursor, Life, Placement, WindHold};
+use super::world::Surroundings;
+use super::SubStep;
+use crate::runtime::instance::Instance;
 use crate::wind::WindSample;
 
 /// How far outside a collider's surface a pushed-out petal is put, metres: 0.1 mm, so it
@@ -51,13 +52,13 @@ impl ContactRules<'_> {
 /// when pick-up is on (their wind may lift them). Computed once per batch.
 #[inline]
 pub(crate) fn wind_phases(step: &SubStep<'_>) -> u8 {
-    (1 << phase::FALLING) | ((step.contact.pickup() as u8) << phase::RESTING)
+    (1 << Life::Falling as u8) | ((step.contact.pickup() as u8) << Life::Resting as u8)
 }
 
 /// Whether a petal of phase `life` is in the set `phases` of [`wind_phases`].
 #[inline]
-pub(crate) fn wants_wind(phases: u8, life: u8) -> bool {
-    (phases >> (life & 7)) & 1 != 0
+pub(crate) fn wants_wind(phases: u8, life: Life) -> bool {
+    (phases >> (life as u8 & 7)) & 1 != 0
 }
 
 /// The rest pose on a surface of normal `n`: the petal's yaw, turned so its up axis is `n`.
@@ -172,7 +173,7 @@ pub(crate) fn unsettle(
     sample: Option<WindSample>,
     cursor: &Cursor,
     placement: &mut Placement,
-    life: &mut u8,
+    life: &mut Life,
     hold: &mut WindHold,
     inst: &mut Instance,
 ) -> bool {
@@ -191,7 +192,7 @@ pub(crate) fn unsettle(
                 tilt: [0.0, 0.0, 1.0],
             };
             relaunch(step, cursor, placement, life, inst);
-            *life = phase::LIFTED;
+            *life = Life::Lifted;
             rules.world.lifted.fetch_add(1, Ordering::Relaxed);
             return true;
         }
@@ -252,12 +253,12 @@ fn relaunch(
     step: &SubStep<'_>,
     cursor: &Cursor,
     placement: &mut Placement,
-    life: &mut u8,
+    life: &mut Life,
     inst: &Instance,
 ) {
     let clip = &step.library.clips[cursor.clip as usize];
     let (offset, _) = step.library.pose(clip, cursor.t);
     placement.base = Vec3::from_array(inst.position) - placement.yaw_rotate(offset * cursor.size);
     placement.timer = 0.0;
-    *life = phase::FALLING;
+    *life = Life::Falling;
 }

@@ -2,10 +2,10 @@
 //! capping it, growing its budget, adding and removing emitters. Live petals, time and spawn
 //! counters are kept.
 
-use super::emitter::{check_soft_cap, EmitterArea, EmitterConfig, EmitterState};
-use super::error::RuntimeError;
-use super::field::{PetalField, MAX_TOTAL_BUDGET};
-use super::state::{phase, HIDDEN};
+use super::{PetalField, MAX_TOTAL_BUDGET};
+use crate::runtime::emitter::{check_soft_cap, EmitterArea, EmitterConfig, EmitterState};
+use crate::runtime::error::RuntimeError;
+use crate::runtime::kernel::state::{Life, HIDDEN};
 
 /// How [`PetalField::kill`] removes a petal.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -27,18 +27,18 @@ impl PetalField {
     pub fn kill(&mut self, slot: usize, how: Removal) -> Result<bool, RuntimeError> {
         self.check_slot(slot)?;
         let life = self.phases[slot];
-        if life == phase::DEAD {
+        if life == Life::Free {
             return Ok(false);
         }
         match how {
             Removal::Immediate => {
-                self.phases[slot] = phase::DEAD;
+                self.phases[slot] = Life::Free;
                 self.petals.update_placement(slot, |p| p.timer = 0.0);
                 self.instances[slot] = HIDDEN;
             }
             Removal::Fade => {
-                if life != phase::FADING {
-                    self.phases[slot] = phase::FADING;
+                if life != Life::Fading {
+                    self.phases[slot] = Life::Fading;
                     self.petals.update_placement(slot, |p| p.timer = 0.0);
                 }
             }
@@ -205,7 +205,7 @@ impl PetalField {
         self.petals
             .try_insert(len, at, extra)
             .ok_or(RuntimeError::OutOfMemory("the petal arrays"))?;
-        insert(&mut self.phases, at, extra, phase::DEAD);
+        insert(&mut self.phases, at, extra, Life::Free);
         insert(&mut self.spawn_counts, at, extra, 0);
         insert(&mut self.instances, at, extra, HIDDEN);
         insert(&mut self.born, at, extra, 0.0);
@@ -231,7 +231,7 @@ impl PetalField {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
+    use crate::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
     use glam::Vec3;
 
     fn area(x: f32) -> EmitterArea {
@@ -260,7 +260,7 @@ mod tests {
                 .unwrap();
             assert_eq!(tree, 1);
             // Petals from the extra emitter, some of them thrown (kicks to drop).
-            let thrown = super::super::Burst::in_area(area(3.0), 20).with_velocity(Vec3::X);
+            let thrown = crate::runtime::Burst::in_area(area(3.0), 20).with_velocity(Vec3::X);
             cycled.burst(tree, &thrown).unwrap();
             cycled.step(1.0 / 60.0).unwrap();
             plain.step(1.0 / 60.0).unwrap();

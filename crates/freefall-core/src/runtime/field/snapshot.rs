@@ -5,7 +5,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
-use super::field::PetalField;
+use super::PetalField;
 
 /// A clone is a snapshot: stepping the clone and the original with the same `dt`s gives
 /// bit-identical instances, and `restore.clone_from(&snapshot)` rewinds a field to the
@@ -24,9 +24,7 @@ impl Clone for PetalField {
             wind: self.wind.clone(),
             world: self.world.clone(),
             emitters: self.emitters.clone(),
-            time: self.time,
-            pending: self.pending,
-            substeps: self.substeps,
+            clock: self.clock.clone(),
             petals: self.petals.clone(),
             phases: self.phases.clone(),
             spawn_counts: self.spawn_counts.clone(),
@@ -44,9 +42,7 @@ impl Clone for PetalField {
         self.wind = source.wind.clone();
         self.world.clone_from(&source.world);
         self.emitters.clone_from(&source.emitters);
-        self.time = source.time;
-        self.pending = source.pending;
-        self.substeps = source.substeps;
+        self.clock.clone_from(&source.clock);
         self.petals.clone_from(&source.petals);
         self.phases.clone_from(&source.phases);
         self.spawn_counts.clone_from(&source.spawn_counts);

@@ -3,11 +3,11 @@
 
 use glam::Vec3;
 
-use super::emitter::EmitterArea;
-use super::error::RuntimeError;
-use super::field::PetalField;
-use super::motion_library::PetalKindId;
-use super::state::phase;
+use super::PetalField;
+use crate::runtime::emitter::EmitterArea;
+use crate::runtime::error::RuntimeError;
+use crate::runtime::kernel::state::Life;
+use crate::runtime::motion_library::PetalKindId;
 
 /// Standard gravity, m/s² (the relaxation time of a thrown petal is its descent speed / g).
 const G: f32 = 9.806_65;
@@ -74,7 +74,7 @@ impl Burst {
 
 /// A thrown petal's excess velocity, relaxing to zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Kick {
+pub(crate) struct Kick {
     /// Its slot.
     slot: u32,
     /// The slot's spawn count right after this petal's spawn: the kick is stale once the
@@ -161,7 +161,7 @@ impl PetalField {
                 break;
             }
             let rel = (first + k) % count;
-            if self.phases[(start + rel) as usize] != phase::DEAD {
+            if self.phases[(start + rel) as usize] != Life::Free {
                 continue;
             }
             self.spawn_one(
@@ -170,6 +170,7 @@ impl PetalField {
                 &burst.area,
                 burst.kind,
                 burst.velocity,
+                self.clock.time(),
             );
             spawned += 1;
             cursor = (rel + 1) % count;
@@ -185,7 +186,7 @@ impl PetalField {
             let (phases, counts) = (&self.phases, &self.spawn_counts);
             self.kicks.retain(|k| {
                 let i = k.slot as usize;
-                phases[i] == phase::FALLING && counts[i] == k.generation
+                phases[i] == Life::Falling && counts[i] == k.generation
             });
         }
         self.kicks.push(kick);
@@ -201,7 +202,7 @@ impl PetalField {
         let (phases, counts, petals) = (&self.phases, &self.spawn_counts, &mut self.petals);
         self.kicks.retain_mut(|k| {
             let i = k.slot as usize;
-            if phases[i] != phase::FALLING || counts[i] != k.generation {
+            if phases[i] != Life::Falling || counts[i] != k.generation {
                 return false;
             }
             let decay = (-h / k.tau).exp();

@@ -6,19 +6,30 @@ use std::sync::Arc;
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::burst::Kick;
 use super::config::FieldConfig;
-use super::contact::ContactRules;
 use super::emitter::{EmitterArea, EmitterState};
 use super::error::RuntimeError;
 use super::instance::Instance;
+use super::kernel::contact::ContactRules;
+use super::kernel::lanes::LANES;
+use super::kernel::state::{Cursor, Life, Petals, Placement, WindHold, HIDDEN};
+use super::kernel::world::Surroundings;
+use super::kernel::{Chunk, Kernel, SubStep, BATCH};
 use super::motion_library::{MotionLibrary, PetalKindId};
 use super::rng::SpawnRng;
-use super::state::{phase, Cursor, Petals, Placement, WindHold, HIDDEN};
-use super::step::{advance_chunk, Chunk, SubStep, BATCH};
-use super::surroundings::Surroundings;
 use crate::wind::{FluidWind, Medium, StillAir, WindSource};
 use crate::world::FlatGround;
+use burst::Kick;
+use clock::SubStepClock;
+
+pub(crate) mod burst;
+pub(crate) mod clock;
+pub(crate) mod control;
+#[cfg(test)]
+mod kernel_tests;
+pub(crate) mod query;
+mod snapshot;
+pub(crate) mod surroundings;
 
 /// Most petals per parallel task: small enough to balance 1M petals over many cores.
 const MAX_CHUNK: usize = 4096;
@@ -41,8 +52,9 @@ fn chunk_len(slots: usize, threads: usize) -> usize {
     per_task.next_multiple_of(BATCH).clamp(MIN_CHUNK, MAX_CHUNK)
 }
 
-/// How many slots past the emitter's round-robin cursor a spawn looks for a free one.
-const SPAWN_PROBE: u32 = 64;
+/// How many slots past an emitter's round-robin cursor a spawn looks at for a free one (a
+/// GPU backend that spawns by itself probes as many).
+pub const SPAWN_PROBE: u32 = 64;
 
 /// A field of falling petals: a fixed budget of slots shared out among emitters, each slot
 /// playing a pre-synthesized motion from a [`MotionLibrary`], carried by a [`WindSource`],
@@ -97,28 +109,25 @@ const SPAWN_PROBE: u32 = 64;
 /// # Ok::<(), freefall_core::runtime::RuntimeError>(())
 /// ```
 pub struct PetalField {
-    pub(super) config: FieldConfig,
-    pub(super) library: Arc<MotionLibrary>,
-    pub(super) wind: FluidWind,
-    pub(super) world: Surroundings,
-    pub(super) emitters: Vec<EmitterState>,
-    pub(super) time: f64,
-    /// Frame time received but not yet simulated (under
-    /// [`TimeStepping::Fixed`](super::TimeStepping::Fixed)), seconds.
-    pub(super) pending: f64,
-    pub(super) substeps: u64,
-    /// Hot state of every slot (cursor, placement, wind hold), four slots to a quad.
-    pub(super) petals: Petals,
-    pub(super) phases: Vec<u8>,
-    pub(super) spawn_counts: Vec<u32>,
-    pub(super) instances: Vec<Instance>,
+    config: FieldConfig,
+    library: Arc<MotionLibrary>,
+    wind: FluidWind,
+    world: Surroundings,
+    emitters: Vec<EmitterState>,
+    /// Field time, the frame time not yet simulated and the sub-step count.
+    clock: SubStepClock,
+    /// Hot state of every slot (cursor, placement, wind hold), a lane group to a quad.
+    petals: Petals,
+    phases: Vec<Life>,
+    spawn_counts: Vec<u32>,
+    instances: Vec<Instance>,
     /// Field time of each slot's latest spawn, seconds (cold; never read by the kernel).
-    pub(super) born: Vec<f64>,
+    born: Vec<f64>,
     /// Kind of each slot's latest petal (cold, parallel to `instances`).
-    pub(super) slot_kinds: Vec<u32>,
+    slot_kinds: Vec<u32>,
     /// Thrown petals still carrying excess velocity; capacity reserved for every slot.
-    pub(super) kicks: Vec<Kick>,
-    pub(super) nonfinite_wind: AtomicU64,
+    kicks: Vec<Kick>,
+    nonfinite_wind: AtomicU64,
 }
 
 /// Largest total petal budget of a [`PetalField`]: 2²⁴ ≈ 16.8 million petals (about 3 GiB
@@ -167,16 +176,14 @@ impl PetalField {
             reserved(n)?,
         );
         Ok(PetalField {
+            clock: SubStepClock::new(&config),
             config,
             library: Arc::new(motions),
             wind: FluidWind::new(StillAir),
             world: Surroundings::new(),
             emitters,
-            time: 0.0,
-            pending: 0.0,
-            substeps: 0,
             petals,
-            phases: filled(arrays.0, phase::DEAD, n),
+            phases: filled(arrays.0, Life::Free, n),
             spawn_counts: filled(arrays.1, 0, n),
             instances: filled(arrays.2, HIDDEN, n),
             born: filled(arrays.3, 0.0, n),
@@ -246,14 +253,12 @@ impl PetalField {
     /// exactly what it did after [`PetalField::new`] (given the same wind and steps).
     /// Emitter settings changed since (spawn rates, areas, soft caps, budgets) are kept.
     pub fn reset(&mut self) {
-        self.time = 0.0;
-        self.pending = 0.0;
-        self.substeps = 0;
+        self.clock.reset();
         self.born.fill(0.0);
         self.slot_kinds.fill(0);
         self.kicks.clear();
         self.petals.clear();
-        self.phases.fill(phase::DEAD);
+        self.phases.fill(Life::Free);
         self.spawn_counts.fill(0);
         self.instances.fill(HIDDEN);
         for e in &mut self.emitters {
@@ -290,25 +295,21 @@ impl PetalField {
     /// the wind path and the landing instant are resolved at the sub-step. Time is never
     /// dropped (no clamping of dt).
     pub fn step(&mut self, dt: f32) -> Result<(), RuntimeError> {
-        if !(dt.is_finite() && dt >= 0.0) {
-            return Err(RuntimeError::InvalidTimeStep(dt));
-        }
-        if dt == 0.0 {
-            return Ok(());
-        }
-        let c = &self.config;
-        let (substeps, h) = c
-            .stepping
-            .slice(dt, c.max_substep, c.max_substeps, &mut self.pending);
-        for _ in 0..substeps {
-            self.spawn(h);
-            self.apply_kicks(h);
-            self.advance(h);
+        self.step_with(dt, Kernel::Fast)
+    }
+
+    /// [`PetalField::step`] with the kernel `kernel` (the tests run the scalar one beside
+    /// the fast one).
+    pub(crate) fn step_with(&mut self, dt: f32, kernel: Kernel) -> Result<(), RuntimeError> {
+        let steps = self.clock.advance(dt)?;
+        for k in 0..steps.count {
+            let (now, index) = (steps.time(k), steps.start_index + k as u64);
+            self.spawn(steps.h, now);
+            self.apply_kicks(steps.h);
+            self.advance(kernel, steps.h, now, index);
             if self.config.pickup_speed.is_some() {
                 self.launch_lifted();
             }
-            self.time += h as f64;
-            self.substeps += 1;
         }
         Ok(())
     }
@@ -360,8 +361,9 @@ impl PetalField {
         Ok(frames as u32)
     }
 
-    /// Releases the petals owed by each emitter for a sub-step of `h` seconds.
-    fn spawn(&mut self, h: f32) {
+    /// Releases the petals owed by each emitter for a sub-step of `h` seconds starting at
+    /// field time `now`.
+    fn spawn(&mut self, h: f32, now: f64) {
         for e in 0..self.emitters.len() {
             let state = &mut self.emitters[e];
             state.owed += state.spawn_rate as f64 * h as f64;
@@ -375,7 +377,7 @@ impl PetalField {
                     let range = state.start as usize..(state.start + state.count) as usize;
                     let alive = self.phases[range]
                         .iter()
-                        .filter(|&&p| p != phase::DEAD)
+                        .filter(|&&p| p != Life::Free)
                         .count() as u32;
                     cap.saturating_sub(alive)
                 }
@@ -388,7 +390,7 @@ impl PetalField {
                     (0..SPAWN_PROBE.min(state.count)).find_map(|k| {
                         let rel = (state.cursor + k) % state.count;
                         let slot = (state.start + rel) as usize;
-                        (self.phases[slot] == phase::DEAD).then_some(rel)
+                        (self.phases[slot] == Life::Free).then_some(rel)
                     })
                 };
                 let Some(rel) = free else {
@@ -400,7 +402,7 @@ impl PetalField {
                 };
                 let slot = self.emitters[e].start + rel;
                 let area = self.emitters[e].area;
-                self.spawn_one(e, slot, &area, None, Vec3::ZERO);
+                self.spawn_one(e, slot, &area, None, Vec3::ZERO, now);
                 room -= 1;
                 let state = &mut self.emitters[e];
                 state.cursor = (rel + 1) % state.count;
@@ -409,15 +411,17 @@ impl PetalField {
         }
     }
 
-    /// Initialises free slot `slot` as a new petal of emitter `e`, released in `area`, of
-    /// `kind` (or one drawn from the emitter's mix), thrown with `velocity` (m/s).
-    pub(super) fn spawn_one(
+    /// Initialises free slot `slot` as a new petal of emitter `e`, released in `area` at
+    /// field time `now`, of `kind` (or one drawn from the emitter's mix), thrown with
+    /// `velocity` (m/s).
+    fn spawn_one(
         &mut self,
         e: usize,
         slot: u32,
         area: &EmitterArea,
         kind: Option<PetalKindId>,
         velocity: Vec3,
+        now: f64,
     ) {
         let i = slot as usize;
         let count = self.spawn_counts[i];
@@ -472,16 +476,17 @@ impl PetalField {
         };
         self.petals.set_placement(i, &placement);
         self.petals.set_hold(i, &WindHold::STALE);
-        self.phases[i] = phase::FALLING;
-        self.born[i] = self.time;
+        self.phases[i] = Life::Falling;
+        self.born[i] = now;
         self.slot_kinds[i] = kind_id as u32;
         if velocity != Vec3::ZERO {
             self.push_kick(Kick::new(slot, count.wrapping_add(1), velocity, descent));
         }
     }
 
-    /// Runs the kernel over all petals, in parallel chunks on the current rayon pool.
-    fn advance(&mut self, h: f32) {
+    /// Runs `kernel` over all petals for the sub-step of `h` seconds from field time `time`,
+    /// the `substep`-th, in parallel chunks on the current rayon pool.
+    fn advance(&mut self, kernel: Kernel, h: f32, time: f64, substep: u64) {
         let noise = self.config.orientation_noise;
         let step = SubStep {
             library: &self.library,
@@ -497,9 +502,9 @@ impl PetalField {
                 rest_cos: self.config.max_rest_slope.cos(),
                 pickup_speed2: self.config.pickup_speed.map_or(f32::INFINITY, |u| u * u),
             },
-            time: self.time,
+            time,
             h,
-            substep: self.substeps,
+            substep,
             wind_refresh: self.config.wind_refresh_interval,
             rest_duration: self.config.rest_duration,
             fade_duration: self.config.fade_duration,
@@ -508,12 +513,12 @@ impl PetalField {
             noise_reference_speed: noise.reference_speed,
             nonfinite_wind: &self.nonfinite_wind,
         };
-        // The chunk length is a multiple of four: chunk k's slots are exactly its quads'
-        // lanes (the last quad of the last chunk padded with lanes past the field).
+        // The chunk length is whole quads: chunk k's slots are exactly its quads' lanes (the
+        // last quad of the last chunk padded with lanes past the field).
         let len = chunk_len(self.phases.len(), rayon::current_num_threads());
         self.petals
             .quads_mut()
-            .par_chunks_mut(len / 4)
+            .par_chunks_mut(len / LANES)
             .zip(self.phases.par_chunks_mut(len))
             .zip(self.instances.par_chunks_mut(len))
             .enumerate()
@@ -524,7 +529,7 @@ impl PetalField {
                     phases,
                     instances,
                 };
-                advance_chunk(&step, chunk)
+                kernel.advance_chunk(&step, chunk)
             });
         self.world.changed = false;
     }
@@ -541,12 +546,12 @@ impl PetalField {
 
     /// Number of petals alive (airborne, resting or fading). Counts over all slots: O(N).
     pub fn alive(&self) -> usize {
-        self.phases.iter().filter(|&&p| p != phase::DEAD).count()
+        self.phases.iter().filter(|&&p| p != Life::Free).count()
     }
 
     /// Number of petals airborne. Counts over all slots: O(N).
     pub fn airborne(&self) -> usize {
-        self.phases.iter().filter(|&&p| p == phase::FALLING).count()
+        self.phases.iter().filter(|&&p| p == Life::Falling).count()
     }
 
     /// Total spawns so far over all slots (including the first spawn of each).
@@ -558,14 +563,14 @@ impl PetalField {
     /// instances show (the sum of the `dt`s given to [`PetalField::step`], less
     /// [`PetalField::pending_time`]).
     pub fn time(&self) -> f64 {
-        self.time
+        self.clock.time()
     }
 
     /// Frame time received but not simulated yet, seconds: under
     /// [`TimeStepping::Fixed`](super::TimeStepping::Fixed), less than one sub-step; 0 under
     /// [`TimeStepping::PerFrame`](super::TimeStepping::PerFrame).
     pub fn pending_time(&self) -> f64 {
-        self.pending
+        self.clock.pending_time()
     }
 
     /// How many wind samples were NaN or infinite and were treated as still air (0 for a
@@ -584,13 +589,33 @@ impl PetalField {
     pub fn motions(&self) -> &MotionLibrary {
         &self.library
     }
+
+    /// The field's clock: its time, the frame time pending and the sub-steps run.
+    pub(crate) fn clock(&self) -> &SubStepClock {
+        &self.clock
+    }
+
+    /// The emitters as they stand.
+    pub(crate) fn emitter_states(&self) -> &[EmitterState] {
+        &self.emitters
+    }
+
+    /// How often each slot has been spawned into.
+    pub(crate) fn spawn_counts(&self) -> &[u32] {
+        &self.spawn_counts
+    }
+
+    /// Whether some thrown petal still carries excess velocity.
+    pub(crate) fn has_kicks(&self) -> bool {
+        !self.kicks.is_empty()
+    }
 }
 
 impl std::fmt::Debug for PetalField {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PetalField")
             .field("capacity", &self.capacity())
-            .field("time", &self.time)
+            .field("time", &self.clock.time())
             .field("emitters", &self.emitters.len())
             .field("motions", &self.library.motion_count())
             .finish_non_exhaustive()
@@ -599,8 +624,8 @@ impl std::fmt::Debug for PetalField {
 
 #[cfg(test)]
 mod tests {
-    use super::super::emitter::{EmitterArea, EmitterConfig};
     use super::*;
+    use crate::runtime::emitter::{EmitterArea, EmitterConfig};
     use glam::Vec3;
 
     #[test]
