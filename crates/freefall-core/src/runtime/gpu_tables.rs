@@ -297,11 +297,11 @@ impl PetalField {
 /// Sample `index` of the library's pose table as f32 (the one place that reads the CPU
 /// table's encoding).
 fn pose_sample(lib: &MotionLibrary, index: u32) -> GpuPose {
-    let s = &lib.samples[index as usize];
+    let (offset, rotation) = lib.sample(index);
     GpuPose {
-        offset: s.offset,
+        offset,
         pad: 0.0,
-        rotation: s.rotation,
+        rotation,
     }
 }
 

@@ -7,12 +7,12 @@
 //! quaternions (rest frame → world, before the petal's own yaw), with consecutive samples
 //! sign-aligned so plain normalised lerp never takes the long way round.
 //!
-//! Two copies of each table: the samples (32 bytes each: what spawning, the GPU tables and
-//! [`MotionLibrary::pose`] read) and, for the per-frame kernel, one 64-byte record per
-//! interval holding its start and its change (`PoseSpan`), so a lookup is one aligned
-//! cache line and one multiply-add per lane.
+//! One table for every use: per sample a 64-byte record (`PoseSpan`) holding the sample and
+//! its change to the next one, so that the kernel's lookup is one aligned cache line and
+//! one multiply-add per lane. A motion's last sample closes its records with a zero
+//! change, so the samples themselves (what spawning, the GPU tables and
+//! [`MotionLibrary::pose`] read) are the records' starts, exactly.
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Quat, Vec3, Vec4};
 
 use super::error::RuntimeError;
@@ -20,55 +20,46 @@ use super::kernel::lanes::small_whole_to_u32;
 use super::rng::SpawnRng;
 use crate::wind::Medium;
 
-/// One pose sample of a motion table: 32 bytes, one half cache line.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub(crate) struct PoseSample {
-    /// Position relative to the motion's start, metres.
-    pub(crate) offset: [f32; 3],
-    /// Unused (keeps the record 32 bytes and 16-aligned in spirit).
-    pub(crate) reserved: f32,
-    /// Unit quaternion `[x, y, z, w]`.
-    pub(crate) rotation: [f32; 4],
-}
-
-/// One interval of a motion table as the per-frame kernel reads it: the pose at the start
-/// of the interval and its change over the interval, so that the linear interpolation at
-/// fraction a is `start + delta · a` (one multiply-add per lane, no subtraction). The
-/// deltas are the f32 differences the kernel would otherwise compute every frame, so the
-/// result is the same to the bit. 64 bytes, one cache line: a lookup is one record.
+/// One sample of a motion table and the interval after it, as the per-frame kernel reads
+/// it: the pose at the sample and its change to the next sample, so that the linear
+/// interpolation at fraction a is `start + delta · a` (one multiply-add per lane, no
+/// subtraction). The deltas are the f32 differences a lookup would otherwise compute, so
+/// the result is the same to the bit. A motion's last sample has zero deltas (no interval
+/// follows; no lookup reads them). 64 bytes, one cache line: a lookup is one record.
 #[repr(C, align(64))]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct PoseSpan {
-    /// Offset at the start of the interval `[x, y, z, 0]`, metres.
+    /// Offset from the motion's start at the sample `[x, y, z, 0]`, metres.
     offset: Vec4,
-    /// Rotation at the start of the interval `[x, y, z, w]`.
+    /// Rotation at the sample `[x, y, z, w]` (unit, sign-aligned with the previous one).
     rotation: Vec4,
-    /// Offset at the end minus at the start.
+    /// Offset at the next sample minus at this one.
     offset_delta: Vec4,
-    /// Rotation at the end minus at the start (sign-aligned samples).
+    /// Rotation at the next sample minus at this one.
     rotation_delta: Vec4,
 }
 
 impl PoseSpan {
-    /// The interval from sample `s0` to sample `s1`.
-    fn new(s0: &PoseSample, s1: &PoseSample) -> Self {
-        let offset =
-            |s: &PoseSample| Vec4::from_array([s.offset[0], s.offset[1], s.offset[2], s.reserved]);
-        let rotation = |s: &PoseSample| Vec4::from_array(s.rotation);
+    /// The sample (`offset`, `rotation`), its deltas still zero.
+    fn at(offset: Vec3, rotation: Quat) -> Self {
         PoseSpan {
-            offset: offset(s0),
-            rotation: rotation(s0),
-            offset_delta: offset(s1) - offset(s0),
-            rotation_delta: rotation(s1) - rotation(s0),
+            offset: offset.extend(0.0),
+            rotation: Vec4::from(rotation),
+            ..PoseSpan::default()
         }
+    }
+
+    /// Sets the deltas to the next sample `next`.
+    fn close(&mut self, next: &PoseSpan) {
+        self.offset_delta = next.offset - self.offset;
+        self.rotation_delta = next.rotation - self.rotation;
     }
 }
 
 /// Where one motion lives in the table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Clip {
-    /// Index of its first sample.
+    /// Index of its first sample (and first interval) in the table.
     pub(crate) first: u32,
     /// Number of intervals (samples − 1), at least 1.
     pub(crate) intervals: u32,
@@ -78,8 +69,6 @@ pub(crate) struct Clip {
     pub(crate) loop_offset: Vec3,
     /// Petal kind this motion belongs to.
     pub(crate) kind: u32,
-    /// Index of its first interval in the kernel's span table (`intervals` of them).
-    pub(crate) first_span: u32,
     /// `intervals − 1` as f32 (exact: at most [`MAX_MOTION_INTERVALS`]), the last interval
     /// a lookup may use.
     pub(crate) last_interval: f32,
@@ -134,16 +123,15 @@ pub type PetalKindId = usize;
 #[derive(Clone, Debug)]
 pub struct MotionLibrary {
     sample_rate: f32,
-    pub(crate) samples: Vec<PoseSample>,
-    /// The same tables as intervals for the per-frame kernel ([`PoseSpan`]).
+    /// Every motion's samples, each with its interval to the next ([`PoseSpan`]).
     spans: Vec<PoseSpan>,
     pub(crate) clips: Vec<Clip>,
     kinds: Vec<PetalKind>,
 }
 
-/// Most pose samples a [`MotionLibrary`] holds: 2²⁶ (6 GiB at 96 bytes per sample: the
-/// 32-byte sample and the kernel's 64-byte interval; a petal preset's pool at 60 Hz is a
-/// few thousand samples).
+/// Most pose samples a [`MotionLibrary`] holds: 2²⁶ (4 GiB at 64 bytes per sample, the
+/// sample with its interval to the next; a petal preset's pool at 60 Hz is a few thousand
+/// samples).
 pub const MAX_LIBRARY_SAMPLES: usize = 1 << 26;
 
 /// Most sample intervals one motion has: 2²² (19.4 hours at 60 Hz). The petal's clock is an
@@ -166,7 +154,6 @@ impl MotionLibrary {
         }
         Ok(MotionLibrary {
             sample_rate: sample_rate_hz,
-            samples: Vec::new(),
             spans: Vec::new(),
             clips: Vec::new(),
             kinds: Vec::new(),
@@ -264,7 +251,7 @@ impl MotionLibrary {
                 expected: "finite and at least one sample interval",
             });
         }
-        if self.samples.len() as f64 + intervals + 1.0 > MAX_LIBRARY_SAMPLES as f64 {
+        if self.spans.len() as f64 + intervals + 1.0 > MAX_LIBRARY_SAMPLES as f64 {
             return Err(RuntimeError::LibraryTooLarge);
         }
         if intervals > MAX_MOTION_INTERVALS as f64 {
@@ -274,11 +261,8 @@ impl MotionLibrary {
                 expected: "at most MAX_MOTION_INTERVALS (2^22) sample intervals",
             });
         }
-        self.samples
-            .try_reserve(intervals as usize + 1)
-            .map_err(|_| RuntimeError::OutOfMemory("motion library samples"))?;
         self.spans
-            .try_reserve(intervals as usize)
+            .try_reserve(intervals as usize + 1)
             .map_err(|_| RuntimeError::OutOfMemory("motion library samples"))?;
         let intervals = intervals as u32;
         let motion = self.kinds[kind].clip_count as usize;
@@ -287,7 +271,7 @@ impl MotionLibrary {
             motion,
             time,
         };
-        let first = self.samples.len();
+        let first = self.spans.len();
         let (origin, _) = pose(0.0);
         let mut previous = Quat::IDENTITY;
         for k in 0..=intervals {
@@ -295,7 +279,7 @@ impl MotionLibrary {
             let (p, q) = pose(t);
             let unit = (q.length_squared() - 1.0).abs() < 1e-3;
             if !(p.is_finite() && q.is_finite() && unit) {
-                self.samples.truncate(first);
+                self.spans.truncate(first);
                 return Err(bad(t, &self.kinds));
             }
             let mut q = q.normalize();
@@ -303,33 +287,27 @@ impl MotionLibrary {
                 q = -q;
             }
             previous = q;
-            let offset = p - origin;
-            self.samples.push(PoseSample {
-                offset: offset.to_array(),
-                reserved: 0.0,
-                rotation: q.to_array(),
-            });
+            let sample = PoseSpan::at(p - origin, q);
+            if let Some(previous) = self.spans[first..].last_mut() {
+                previous.close(&sample);
+            }
+            self.spans.push(sample);
         }
-        let loop_offset = Vec3::from_array(self.samples[first + intervals as usize].offset);
+        let loop_offset = self.spans[first + intervals as usize].offset.truncate();
         if loop_offset.y >= 0.0 || loop_offset.y.is_nan() {
-            self.samples.truncate(first);
+            self.spans.truncate(first);
             return Err(RuntimeError::NonDescendingMotion {
                 kind: self.kinds[kind].name.clone(),
                 motion,
                 drop: -loop_offset.y,
             });
         }
-        let first_span = self.spans.len() as u32;
-        let table = &self.samples[first..];
-        self.spans
-            .extend(table.windows(2).map(|w| PoseSpan::new(&w[0], &w[1])));
         self.clips.push(Clip {
             first: first as u32,
             intervals,
             duration: intervals as f32 / self.sample_rate,
             loop_offset,
             kind: kind as u32,
-            first_span,
             last_interval: (intervals - 1) as f32,
         });
         self.kinds[kind].clip_count += 1;
@@ -401,11 +379,17 @@ impl MotionLibrary {
         self.clips.len()
     }
 
-    /// Bytes held by the pose tables: the samples (32 bytes each) and the per-frame
-    /// kernel's copy of them as intervals (64 bytes each, what it reads from).
+    /// Bytes held by the pose table: 64 bytes per sample (the sample and its interval to
+    /// the next one).
     pub fn table_bytes(&self) -> usize {
-        self.samples.len() * std::mem::size_of::<PoseSample>()
-            + self.spans.len() * std::mem::size_of::<PoseSpan>()
+        self.spans.len() * std::mem::size_of::<PoseSpan>()
+    }
+
+    /// Sample `index` of the table (a clip's samples are `first ..= first + intervals`):
+    /// its offset from the motion's start, metres, and its unit rotation `[x, y, z, w]`.
+    pub(crate) fn sample(&self, index: u32) -> ([f32; 3], [f32; 4]) {
+        let s = &self.spans[index as usize];
+        (s.offset.truncate().to_array(), s.rotation.to_array())
     }
 
     /// Pose of clip `clip` at local time `t` in [0, duration): linear interpolation of the
@@ -416,15 +400,10 @@ impl MotionLibrary {
         // `t < duration` so f < intervals; the min() guards the f32 rounding at the end.
         let i = (f as u32).min(clip.intervals - 1);
         let a = f - i as f32;
-        let base = (clip.first + i) as usize;
-        let s0 = &self.samples[base];
-        let s1 = &self.samples[base + 1];
-        let p0 = Vec3::from_array(s0.offset);
-        let p1 = Vec3::from_array(s1.offset);
-        let q0 = glam::Vec4::from_array(s0.rotation);
-        let q1 = glam::Vec4::from_array(s1.rotation);
-        let q = (q0 + (q1 - q0) * a).normalize();
-        (p0 + (p1 - p0) * a, Quat::from_vec4(q))
+        let span = &self.spans[(clip.first + i) as usize];
+        let q = (span.rotation + span.rotation_delta * a).normalize();
+        let p = span.offset + span.offset_delta * a;
+        (p.truncate(), Quat::from_vec4(q))
     }
 
     /// One lane of what the per-frame kernel reads ([`MotionLibrary::pose_lerp4`]; this is
@@ -439,7 +418,7 @@ impl MotionLibrary {
         // x86-64 than to u32, the same value.
         let i = (f as i32).min(clip.intervals as i32 - 1);
         let a = f - i as f32;
-        let span = &self.spans[(clip.first_span as i32 + i) as usize];
+        let span = &self.spans[(clip.first as i32 + i) as usize];
         (
             span.offset + span.offset_delta * a,
             span.rotation + span.rotation_delta * a,
@@ -465,7 +444,7 @@ impl MotionLibrary {
         let a = (f - i).to_array();
         let index = small_whole_to_u32(i);
         let lane = |j: usize| {
-            let index = index[j] + clips[j].first_span;
+            let index = index[j] + clips[j].first;
             let span = &self.spans[index as usize];
             (
                 span.offset + span.offset_delta * a[j],
@@ -536,7 +515,7 @@ mod tests {
             lib.add_motion(p, 0.001, |t| (Vec3::new(0.0, -t, 0.0), Quat::IDENTITY)),
             Err(RuntimeError::InvalidParameter { .. })
         ));
-        assert!(lib.samples.is_empty());
+        assert!(lib.spans.is_empty());
         assert!(matches!(
             lib.validate(),
             Err(RuntimeError::KindWithoutMotions(_))
@@ -632,7 +611,7 @@ mod tests {
     }
 
     #[test]
-    fn span_lookup_is_the_sample_lerp_to_the_bit() {
+    fn span_lookup_is_the_sample_lerp_to_the_bit_and_the_samples_are_the_source() {
         let lib = MotionLibrary::demo(4, 9);
         for clip in &lib.clips {
             for k in 0..=400 {
@@ -641,14 +620,9 @@ mod tests {
                 let f = t * lib.sample_rate;
                 let i = (f as u32).min(clip.intervals - 1);
                 let a = f - i as f32;
-                let (s0, s1) = (
-                    &lib.samples[(clip.first + i) as usize],
-                    &lib.samples[(clip.first + i + 1) as usize],
-                );
-                let o = |s: &PoseSample| {
-                    Vec4::from_array([s.offset[0], s.offset[1], s.offset[2], s.reserved])
-                };
-                let q = |s: &PoseSample| Vec4::from_array(s.rotation);
+                let (s0, s1) = (lib.sample(clip.first + i), lib.sample(clip.first + i + 1));
+                let o = |s: ([f32; 3], [f32; 4])| Vec3::from_array(s.0).extend(0.0);
+                let q = |s: ([f32; 3], [f32; 4])| Vec4::from_array(s.1);
                 let expect = (o(s0) + (o(s1) - o(s0)) * a, q(s0) + (q(s1) - q(s0)) * a);
                 let got = lib.pose_lerp(clip, t);
                 assert_eq!(
@@ -661,10 +635,26 @@ mod tests {
                 );
             }
         }
-        assert_eq!(
-            lib.table_bytes(),
-            lib.samples.len() * 32 + (lib.samples.len() - lib.clips.len()) * 64
-        );
+        // One 64-byte record per sample: intervals + 1 per clip.
+        let samples: u32 = lib.clips.iter().map(|c| c.intervals + 1).sum();
+        assert_eq!(lib.table_bytes(), samples as usize * 64);
+        // The samples read back are the ones the source gave (the last one of each clip
+        // is its loop offset, not a start plus a rounded delta).
+        let mut exact = MotionLibrary::new(10.0).unwrap();
+        let k = exact.add_kind("k", 0.1, [1.0; 4]).unwrap();
+        let source = |t: f32| {
+            let p = Vec3::new(1e-7 * t, -0.3 - 3.7 * t * t, 1e3 * t);
+            (p, Quat::from_rotation_z(0.7 * t))
+        };
+        exact.add_motion(k, 1.0, source).unwrap();
+        let origin = source(0.0).0;
+        for i in 0..=10 {
+            let (p, q) = source(i as f32 / 10.0);
+            let (offset, rotation) = exact.sample(i);
+            assert_eq!(offset, (p - origin).to_array(), "sample {i}");
+            assert_eq!(rotation, q.normalize().to_array(), "sample {i}");
+        }
+        assert_eq!(exact.clips[0].loop_offset.to_array(), exact.sample(10).0);
     }
 
     #[test]
@@ -676,9 +666,9 @@ mod tests {
             (Vec3::new(0.0, -t, 0.0), Quat::from_rotation_z(9.0 * t))
         })
         .unwrap();
-        for w in lib.samples.windows(2) {
-            let a = glam::Vec4::from_array(w[0].rotation);
-            let b = glam::Vec4::from_array(w[1].rotation);
+        for i in 0..lib.clips[0].intervals {
+            let a = glam::Vec4::from_array(lib.sample(i).1);
+            let b = glam::Vec4::from_array(lib.sample(i + 1).1);
             assert!(a.dot(b) >= 0.0);
         }
     }
