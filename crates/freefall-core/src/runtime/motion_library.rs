@@ -16,7 +16,7 @@
 use glam::{Quat, Vec3, Vec4};
 
 use super::error::RuntimeError;
-use super::kernel::lanes::small_whole_to_u32;
+use super::kernel::lanes::{small_whole_to_u32, Lanes, LANES};
 use super::rng::SpawnRng;
 use crate::wind::Medium;
 
@@ -406,8 +406,8 @@ impl MotionLibrary {
         (p.truncate(), Quat::from_vec4(q))
     }
 
-    /// One lane of what the per-frame kernel reads ([`MotionLibrary::pose_lerp4`]; this is
-    /// its reference): the linear interpolations of offset and rotation at local time `t`
+    /// One petal's pose lookup in the kernels (the scalar kernel's; the fast one's is
+    /// [`MotionLibrary::pose_lerp4`]): the linear interpolations of offset and rotation at local time `t`
     /// in [0, duration), the rotation not yet normalised (the kernel does that lane-wide).
     /// The same lookup and the same bits as [`MotionLibrary::pose`]'s lerps, read from one
     /// [`PoseSpan`].
@@ -425,34 +425,31 @@ impl MotionLibrary {
         )
     }
 
-    /// [`MotionLibrary::pose_lerp`] for four petals at once, lane j playing `clips[j]` at
-    /// local time lane j of `t` (≥ 0): the interpolated offsets and rotations, bit for bit
-    /// what `pose_lerp` gives each lane. The index arithmetic runs lane-wide: the truncation
-    /// and the clamp to the last interval in f32 (exact: an index is below 2²³, see
-    /// [`MAX_MOTION_INTERVALS`]), the integer index read from the bits of index + 2²³ (no
-    /// saturating float-to-integer conversion per lane).
+    /// [`MotionLibrary::pose_lerp`] for a lane group, lane j playing `clips[j]` at local
+    /// time lane j of `t` (≥ 0): the interpolated offsets and rotations, bit for bit what
+    /// `pose_lerp` gives each lane. The index arithmetic runs lane-wide: the truncation and
+    /// the clamp to the last interval in f32 (exact: an index is below 2²³, see
+    /// [`MAX_MOTION_INTERVALS`]), the integer index read by `lanes::small_whole_to_u32`.
     #[inline(always)]
-    pub(crate) fn pose_lerp4(&self, clips: &[&Clip; 4], t: Vec4) -> ([Vec4; 4], [Vec4; 4]) {
+    pub(crate) fn pose_lerp4(
+        &self,
+        clips: &[&Clip; LANES],
+        t: Lanes,
+    ) -> ([Vec4; LANES], [Vec4; LANES]) {
         let f = t * self.sample_rate;
-        let last = Vec4::new(
-            clips[0].last_interval,
-            clips[1].last_interval,
-            clips[2].last_interval,
-            clips[3].last_interval,
-        );
+        let last = Lanes::from_array(clips.map(|c| c.last_interval));
         let i = f.trunc().min(last);
         let a = (f - i).to_array();
         let index = small_whole_to_u32(i);
         let lane = |j: usize| {
-            let index = index[j] + clips[j].first;
-            let span = &self.spans[index as usize];
+            let span = &self.spans[(index[j] + clips[j].first) as usize];
             (
                 span.offset + span.offset_delta * a[j],
                 span.rotation + span.rotation_delta * a[j],
             )
         };
-        let (l0, l1, l2, l3) = (lane(0), lane(1), lane(2), lane(3));
-        ([l0.0, l1.0, l2.0, l3.0], [l0.1, l1.1, l2.1, l3.1])
+        let lanes: [(Vec4, Vec4); LANES] = std::array::from_fn(lane);
+        (lanes.map(|l| l.0), lanes.map(|l| l.1))
     }
 
     /// Checks every kind has at least one motion.

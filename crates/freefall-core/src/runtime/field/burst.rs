@@ -6,7 +6,7 @@ use glam::Vec3;
 use super::PetalField;
 use crate::runtime::emitter::EmitterArea;
 use crate::runtime::error::RuntimeError;
-use crate::runtime::kernel::state::Life;
+use crate::runtime::kernel::life::Life;
 use crate::runtime::motion_library::PetalKindId;
 
 /// Standard gravity, m/s² (the relaxation time of a thrown petal is its descent speed / g).

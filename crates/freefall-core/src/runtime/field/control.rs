@@ -5,7 +5,8 @@
 use super::{PetalField, MAX_TOTAL_BUDGET};
 use crate::runtime::emitter::{check_soft_cap, EmitterArea, EmitterConfig, EmitterState};
 use crate::runtime::error::RuntimeError;
-use crate::runtime::kernel::state::{Life, HIDDEN};
+use crate::runtime::kernel::life::Life;
+use crate::runtime::kernel::state::HIDDEN;
 
 /// How [`PetalField::kill`] removes a petal.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

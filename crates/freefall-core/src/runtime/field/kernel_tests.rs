@@ -6,7 +6,7 @@ use std::sync::Arc;
 use glam::{Quat, Vec2, Vec3};
 
 use super::PetalField;
-use crate::runtime::kernel::state::Life;
+use crate::runtime::kernel::life::Life;
 use crate::runtime::kernel::Kernel;
 use crate::runtime::Burst;
 use crate::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary};

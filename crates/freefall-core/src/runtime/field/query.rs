@@ -7,7 +7,7 @@ use glam::Vec3;
 
 use super::PetalField;
 use crate::runtime::error::RuntimeError;
-use crate::runtime::kernel::state::Life;
+use crate::runtime::kernel::life::Life;
 use crate::runtime::motion_library::PetalKindId;
 
 /// Lifecycle phase of a slot.

@@ -8,7 +8,8 @@ use std::sync::Arc;
 use super::burst::Kick;
 use super::PetalField;
 use crate::runtime::error::RuntimeError;
-use crate::runtime::kernel::state::{Life, WindHold};
+use crate::runtime::kernel::life::Life;
+use crate::runtime::kernel::state::WindHold;
 use crate::runtime::kernel::world::ColliderHandle;
 use crate::world::{Collider, Ground};
 

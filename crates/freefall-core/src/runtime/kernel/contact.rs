@@ -9,7 +9,8 @@ use std::sync::atomic::Ordering;
 
 use glam::{Quat, Vec2, Vec3};
 
-use super::state::{Cursor, Life, Placement, WindHold};
+use super::life::Life;
+use super::state::{Cursor, Placement, WindHold};
 use super::world::Surroundings;
 use super::SubStep;
 use crate::runtime::instance::Instance;

@@ -37,9 +37,10 @@ use super::lanes::{
     finite_lanes, lane_bits, lane_mask, phase_lanes, settled_lanes, stale_lanes, Lanes, ALL_LANES,
     LANES,
 };
+use super::life::Life;
 use super::pose::{world_position, world_rotation};
 use super::scalar;
-use super::state::{Life, Quad, WindHold};
+use super::state::{Quad, WindHold};
 use super::tilt::gust_tilt4;
 use super::{Chunk, SubStep, BATCH};
 use crate::runtime::instance::Instance;

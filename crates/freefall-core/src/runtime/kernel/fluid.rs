@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use super::state::Life;
+use super::life::Life;
 use super::{Chunk, SubStep, BATCH};
 use crate::wind::{Medium, WindSample, WindSource};
 

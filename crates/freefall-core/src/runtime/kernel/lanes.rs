@@ -14,7 +14,7 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use glam::{BVec4A, Vec4};
 
-use super::state::Life;
+use super::life::Life;
 
 /// Petals per lane group (a `Quad` of the hot state).
 pub(crate) const LANES: usize = 4;

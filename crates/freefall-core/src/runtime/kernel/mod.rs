@@ -32,6 +32,7 @@ pub(crate) mod contact;
 pub(crate) mod fast;
 pub(crate) mod fluid;
 pub(crate) mod lanes;
+pub(crate) mod life;
 pub(crate) mod pose;
 pub(crate) mod scalar;
 pub(crate) mod state;
@@ -39,7 +40,8 @@ pub(crate) mod tilt;
 pub(crate) mod world;
 
 use contact::ContactRules;
-use state::{Life, Quad};
+use life::Life;
+use state::Quad;
 
 /// Petals per batch: one wind-sampling call (~11 KiB of positions, samples and holds: all
 /// of it stays in L1). A whole number of quads.

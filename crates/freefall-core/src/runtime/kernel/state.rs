@@ -1,43 +1,20 @@
-//! The per-petal hot state, stored four petals to a [`Quad`]: one four-float array per
-//! field (an array of structures of arrays), so the kernel loads each field of four petals
-//! with one aligned 16-byte load into an SSE register, with no transposes, and the whole
-//! state is one stream for the hardware prefetcher and one slice to split among threads.
-//! An airborne petal's hot state is 64 bytes (a quarter of a 256-byte quad) plus its
-//! one-byte phase (its own array, which the cold code scans) and its 48-byte `Instance`.
+//! The per-petal hot state, stored a lane group of petals to a [`Quad`]: one array of
+//! [`LANES`] per quantity (an array of structures of arrays), so the fast kernel loads each
+//! quantity of a group with one aligned load into a lane register, with no transposes, and
+//! the whole state is one stream for the hardware prefetcher and one slice to split among
+//! threads. An airborne petal's hot state is 64 bytes (a quarter of a 256-byte quad) plus
+//! its one-byte phase (its own array, which the cold code scans) and its 48-byte
+//! `Instance`.
 //!
-//! [`Cursor`], [`Placement`] and [`WindHold`] are a petal's fields as plain values: what the
-//! spawning, the contact rules and the other cold code read and write, one petal at a time,
-//! through [`Petals`].
+//! [`Cursor`], [`Placement`] and [`WindHold`] are a petal's quantities as plain values:
+//! what the scalar kernel, the spawning, the contact rules and the other cold code read and
+//! write, one petal at a time, through [`Petals`] or [`Quad`]'s lane accessors.
 
 use glam::{Quat, Vec3};
 
 use super::lanes::LANES;
 use super::pose::yaw_rotate_xz;
 use crate::runtime::instance::Instance;
-
-/// Lifecycle phase of a slot: one byte per slot in its own stream, which the cold code
-/// scans and the fast kernel reads four slots at a time ([`super::lanes::phase_lanes`]).
-///
-/// The public [`crate::runtime::Phase`] is this without [`Life::Lifted`], a state no one
-/// outside a sub-step sees.
-#[repr(u8)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub(crate) enum Life {
-    /// Free slot, invisible, waiting for its emitter.
-    #[default]
-    Free = 0,
-    /// Airborne: plays its motion, carried by the wind.
-    Falling = 1,
-    /// Landed, lying flat at full opacity.
-    Resting = 2,
-    /// Fading out (after resting, or after `max_flight_time` in the air). `Resting` with
-    /// its lowest bit set, which [`super::lanes::settled_lanes`] relies on.
-    Fading = 3,
-    /// Picked up by the wind in this sub-step (its hold carries the lift velocity): the
-    /// field turns it into `Falling` with a kick right after the kernel, so no one outside
-    /// the sub-step sees it.
-    Lifted = 4,
-}
 
 /// Where a petal is in its motion: 16 bytes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -87,8 +64,8 @@ pub(crate) struct WindHold {
     /// Wind velocity it is carried with, m/s.
     pub(crate) velocity: Vec3,
     /// Orientation perturbation of eq 5.11 as `[x, z, w]` (a tilt about a horizontal axis
-    /// has no y component, see `tilt::gust_tilt`); w = 0 marks a stale hold (a petal just
-    /// spawned, sampled at its first sub-step): a real tilt has w = cos(θ/2) ≥ cos(π/4).
+    /// has no y component, see `tilt::gust_tilt`); w = +0.0 marks a stale hold
+    /// ([`super::lanes::is_stale`]).
     pub(crate) tilt: [f32; 3],
 }
 
@@ -113,8 +90,8 @@ impl Default for WindHold {
 }
 
 /// The hot state of four consecutive slots (4k … 4k + 3): one array of four per field,
-/// lane j for slot 4k + j. 256 bytes, four cache lines, 16-byte aligned so each field of
-/// the four loads as one SSE register. All zeros is four free slots with stale holds
+/// lane j for slot 4k + j. 256 bytes, four cache lines, 16-byte aligned so each quantity
+/// of the group loads as one lane register. All zeros is four free slots with stale holds
 /// (`Cursor`, `Placement` and `WindHold::STALE` are all zeros).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(16))]
