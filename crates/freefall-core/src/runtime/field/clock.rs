@@ -124,16 +124,17 @@ mod tests {
     use crate::runtime::{EmitterArea, EmitterConfig, MotionLibrary, PetalField};
     use glam::Vec3;
 
+    /// A small field stepped as `stepping` says.
     fn field(stepping: TimeStepping) -> PetalField {
-        let area = EmitterArea::Box {
-            min: Vec3::new(-1.0, 2.0, -1.0),
-            max: Vec3::new(1.0, 3.0, 1.0),
+        let disk = EmitterArea::Disk {
+            center: Vec3::new(0.0, 2.0, 0.0),
+            radius: 0.5,
         };
-        let mut e = EmitterConfig::new(area, 50.0, 100, 0);
-        e.mix = vec![(0, 1.0), (1, 3.0)];
-        let mut config = FieldConfig::new(3, vec![e]);
-        config.stepping = stepping;
-        PetalField::new(config, MotionLibrary::demo(3, 2)).unwrap()
+        let config = FieldConfig {
+            stepping,
+            ..FieldConfig::new(5, vec![EmitterConfig::new(disk, 30.0, 64, 1)])
+        };
+        PetalField::new(config, MotionLibrary::demo(2, 3)).unwrap()
     }
 
     #[test]

@@ -23,20 +23,9 @@ struct TestWind {
     inner: Gusty<Arc<WindField>>,
 }
 
-impl WindSource for TestWind {
-    fn sample(&self, positions: &[Vec3], time: f64, out: &mut [WindSample]) {
-        let ground = vec![0.0; positions.len()];
-        self.sample_over_ground(positions, &ground, time, out);
-    }
-
-    fn sample_over_ground(
-        &self,
-        positions: &[Vec3],
-        ground: &[f32],
-        time: f64,
-        out: &mut [WindSample],
-    ) {
-        self.inner.sample_over_ground(positions, ground, time, out);
+impl TestWind {
+    /// The blast and the poisoned points over the inner wind's samples `out` at `positions`.
+    fn disturb(positions: &[Vec3], out: &mut [WindSample]) {
         for (p, s) in positions.iter().zip(out.iter_mut()) {
             if p.x > 4.0 {
                 s.velocity += Vec3::new(3.0, 1.0, -2.0);
@@ -46,6 +35,18 @@ impl WindSource for TestWind {
                 s.velocity = Vec3::new(f32::NAN, 0.0, 0.0);
             }
         }
+    }
+}
+
+impl WindSource for TestWind {
+    fn sample(&self, positions: &[Vec3], time: f64, out: &mut [WindSample]) {
+        self.inner.sample(positions, time, out);
+        TestWind::disturb(positions, out);
+    }
+
+    fn sample_over_ground(&self, at: &[Vec3], ground: &[f32], time: f64, out: &mut [WindSample]) {
+        self.inner.sample_over_ground(at, ground, time, out);
+        TestWind::disturb(at, out);
     }
 }
 

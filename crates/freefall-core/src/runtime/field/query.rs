@@ -103,7 +103,7 @@ impl PetalField {
 
     /// Kind of every slot, parallel to [`PetalField::instances`]: a renderer that draws
     /// each kind with its own mesh (leaves and petals, of different
-    /// [`super::PetalKind::aspect`]) reads record `i` of both. For a free slot it is the kind
+    /// [`crate::runtime::PetalKind::aspect`]) reads record `i` of both. For a free slot it is the kind
     /// of the slot's previous petal (0 if it never had one); its instance is hidden anyway.
     pub fn slot_kinds(&self) -> &[u32] {
         &self.slot_kinds

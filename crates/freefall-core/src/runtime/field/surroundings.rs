@@ -95,7 +95,7 @@ impl PetalField {
     /// Turns the petals the kernel lifted in the last sub-step into thrown ones: each is
     /// kicked with the launch velocity its hold carries (the excess wind speed along the
     /// surface normal), which then decays over its drag time like a burst's
-    /// ([`super::Burst::with_velocity`]), and samples the wind afresh. In slot order, so the
+    /// ([`crate::runtime::Burst::with_velocity`]), and samples the wind afresh. In slot order, so the
     /// same on any thread count.
     pub(super) fn launch_lifted(&mut self) {
         let mut left = self.world.lifted.swap(0, Ordering::Relaxed);
