@@ -1,4 +1,4 @@
-//! Cost of the wind field (issue 5) at the thesis's sizes (Tables 5.2 and 5.3):
+//! Cost of the wind field at the thesis's sizes (Tables 5.2 and 5.3):
 //!
 //! - `wind_2d/{generate,bare_fft}/N`: a full N² plane (`WindField::generate`: random-phase
 //!   spectrum, inverse FFTs of u, v, w, interleaving, statistics) beside the bare inverse
@@ -7,7 +7,7 @@
 //! - `wind_2d/random_spectra/N`: the random-phase half spectra alone (the part of
 //!   `generate` before the FFTs);
 //! - `wind_3d/{generate,random_spectra,bare_fft}/N`: the same for N³ volumes, N = 50, 70, 100, 150;
-//! - `wind_sample`: per-point cost (`Throughput::Elements`) of `sample_batch` on a plane and a
+//! - `wind_sample`: per-point cost (`Throughput::Elements`) of `sample_precise` (one point at a time, f64) on a plane and a
 //!   volume, and of `WindCoupling::advance_batch` (sample + Fig. 5.4 step + eq. 5.11 tilt).
 //! - `wind_directable`: per-point cost of the runtime's `WindSource::sample` (the f32 fast path)
 //!   at 100k points in batches of 256, on a 256² plane alone and composed: gust envelope over
@@ -137,13 +137,13 @@ fn bench_sampling(c: &mut Criterion) {
     }
     let mut velocities = vec![Vec3::ZERO; points];
     for (name, field) in [("plane_256", &plane), ("volume_64", &volume)] {
-        group.bench_function(BenchmarkId::new("sample_batch", name), |b| {
+        group.bench_function(BenchmarkId::new("sample_precise", name), |b| {
             let mut t = 0.0;
             b.iter(|| {
                 t += 1.0 / 60.0;
-                field
-                    .sample_batch(black_box(&positions), t, &mut velocities)
-                    .expect("finite");
+                for (p, v) in black_box(&positions).iter().zip(&mut velocities) {
+                    *v = field.sample_precise(*p, t).expect("finite").velocity;
+                }
                 black_box(&velocities);
             })
         });
@@ -170,7 +170,7 @@ fn bench_directable(c: &mut Criterion) {
     let positions = scattered_points(points, 30.0, 0.1, 10.0);
     let plane = Arc::new(WindField::generate(&config(FieldLayout::Plane, 256)).expect("valid"));
     let blast = Arc::new(RadialBlast::new(Vec3::new(0.0, 0.5, 0.0), 60.0, 1.0, 1.5).expect("ok"));
-    blast.trigger(0.0);
+    blast.trigger(0.0).expect("0 s is a time");
     let devil = DustDevil::new(Vec3::new(8.0, 0.0, -5.0), 40.0, 1.5, 3.0, 15.0).expect("ok");
     let wake = MovingWake::new(
         Vec3::new(-5.0, 0.5, 3.0),

@@ -13,8 +13,10 @@
 //!   a sub-step is the `kernel` module, which knows nothing of the field: a scalar
 //!   specification, one petal per call, and the fast lane-group kernel every field runs,
 //!   held to the same bits by the tests.
-//! - [`GpuTables`] ([`PetalField::gpu_tables`]) and [`SubStepClock`]: the tables, configuration
-//!   and frame-time slicing as plain data for a GPU backend (the viewer's compute update).
+//! - For a backend that advances the petals elsewhere (the `freefall-gpu` crate's compute
+//!   shader): read-only views of the field's tables ([`MotionLibrary::clip`],
+//!   [`PetalField::emitter_settings`], [`PetalField::spawn_seed_key`],
+//!   [`PetalField::is_pristine`]) and the frame-time slicing on its own, [`SubStepClock`].
 //! - [`PetalMesh`]: the unit-length cupped sheet each [`Instance`] draws, and
 //!   [`Instance::to_transform`] for engines that want a node transform.
 //!
@@ -29,7 +31,6 @@ mod config;
 mod emitter;
 mod error;
 mod field;
-mod gpu_tables;
 mod instance;
 mod kernel;
 mod motion_library;
@@ -38,21 +39,17 @@ mod rng;
 mod synthesized;
 
 pub use config::{FieldConfig, OrientationNoise, TimeStepping};
-pub use emitter::{EmitterArea, EmitterConfig};
+pub use emitter::{EmitterArea, EmitterConfig, EmitterSettings};
 pub use error::RuntimeError;
 pub use field::burst::Burst;
 pub use field::clock::{SubStepClock, SubSteps};
 pub use field::control::Removal;
 pub use field::query::{Petal, Phase};
 pub use field::{PetalField, MAX_TOTAL_BUDGET, SPAWN_PROBE};
-pub use gpu_tables::{
-    GpuClip, GpuEmitter, GpuFieldParams, GpuKind, GpuMixEntry, GpuPose, GpuTables, GPU_AREA_BOX,
-    GPU_AREA_DISK,
-};
 pub use instance::{Instance, InstanceTransform};
 pub use kernel::world::ColliderHandle;
 pub use motion_library::{
-    MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
+    MotionClip, MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
 };
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex, REST_CLEARANCE};
 pub use synthesized::{SynthesizedFalls, LANDING_TRIM};

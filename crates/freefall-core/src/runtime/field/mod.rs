@@ -53,8 +53,8 @@ fn chunk_len(slots: usize, threads: usize) -> usize {
     per_task.next_multiple_of(BATCH).clamp(MIN_CHUNK, MAX_CHUNK)
 }
 
-/// How many slots past an emitter's round-robin cursor a spawn looks at for a free one (a
-/// GPU backend that spawns by itself probes as many).
+/// How many slots past the emitter's round-robin cursor a spawn looks for a free one (part
+/// of the spawn rule a backend that spawns elsewhere must follow).
 pub const SPAWN_PROBE: u32 = 64;
 
 /// A field of falling petals: a fixed budget of slots shared out among emitters, each slot
@@ -589,26 +589,6 @@ impl PetalField {
     /// The motion library the petals play.
     pub fn motions(&self) -> &MotionLibrary {
         &self.library
-    }
-
-    /// The field's clock: its time, the frame time pending and the sub-steps run.
-    pub(crate) fn clock(&self) -> &SubStepClock {
-        &self.clock
-    }
-
-    /// The emitters as they stand.
-    pub(crate) fn emitter_states(&self) -> &[EmitterState] {
-        &self.emitters
-    }
-
-    /// How often each slot has been spawned into.
-    pub(crate) fn spawn_counts(&self) -> &[u32] {
-        &self.spawn_counts
-    }
-
-    /// Whether some thrown petal still carries excess velocity.
-    pub(crate) fn has_kicks(&self) -> bool {
-        !self.kicks.is_empty()
     }
 }
 
