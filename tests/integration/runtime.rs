@@ -5,6 +5,7 @@ use freefall::core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, RuntimeError,
 };
 use freefall::core::wind::{SineGusts, StillAir, UniformWind, WindSample, WindSource};
+use freefall::core::InvalidParameter;
 use freefall_core::test_support::assert_close;
 
 use crate::fixtures::two_emitters as config;
@@ -302,10 +303,10 @@ fn invalid_configs_are_rejected() {
             |e| {
                 matches!(
                     e,
-                    RuntimeError::InvalidParameter {
+                    RuntimeError::InvalidParameter(InvalidParameter {
                         name: "max_substep",
                         ..
-                    }
+                    })
                 )
             },
         ),

@@ -202,7 +202,7 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
     let nan = Burst::at_point(tree, 5).with_velocity(Vec3::NAN);
     assert!(matches!(
         f.burst(1, &nan),
-        Err(RuntimeError::InvalidParameter { .. })
+        Err(RuntimeError::InvalidParameter(_))
     ));
     let unknown = Burst::at_point(tree, 5).with_kind(9);
     assert!(matches!(

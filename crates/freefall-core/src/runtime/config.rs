@@ -2,6 +2,7 @@
 
 use super::emitter::EmitterConfig;
 use super::error::RuntimeError;
+use crate::InvalidParameter;
 
 /// Orientation noise under wind, thesis eq 5.11: θ(t) = W·N(t).
 ///
@@ -177,11 +178,11 @@ impl FieldConfig {
     pub fn petal_lifetime(&self, fall_time: f32) -> Result<f32, RuntimeError> {
         self.validate_timings()?;
         if !(fall_time.is_finite() && fall_time >= 0.0) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "fall_time",
-                value: f64::from(fall_time),
-                expected: "finite and >= 0 s",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "fall_time",
+                fall_time,
+                "finite and >= 0 s",
+            )));
         }
         Ok(if fall_time < self.max_flight_time {
             fall_time + self.rest_duration + self.fade_duration
@@ -224,11 +225,9 @@ impl FieldConfig {
             if ok && value.is_finite() {
                 Ok(())
             } else {
-                Err(RuntimeError::InvalidParameter {
-                    name,
-                    value: value as f64,
-                    expected,
-                })
+                Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                    name, value, expected,
+                )))
             }
         };
         check(

@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::InvalidParameter;
+
 /// Everything that can go wrong when building or stepping a [`super::PetalField`] or a
 /// [`super::MotionLibrary`]. Bad input is reported, never clamped or turned into NaN.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -55,19 +57,15 @@ pub enum RuntimeError {
         /// The rejected jitter.
         jitter: f32,
     },
-    /// A duration, rate or angle parameter of the config is out of range.
-    #[error("config parameter `{name}` = {value:?} is out of range: {expected}")]
-    InvalidParameter {
-        /// Field name in the config.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// The accepted range, in words.
-        expected: &'static str,
-    },
+    /// A duration, rate, angle or other parameter is not a value it accepts.
+    #[error(transparent)]
+    InvalidParameter(#[from] InvalidParameter),
     /// A kind referenced by index does not exist in the motion library.
     #[error("motion library has no kind {0}")]
     UnknownKind(usize),
+    /// The motion library has no kinds at all, so a field has nothing to spawn.
+    #[error("the motion library has no petal kinds")]
+    EmptyLibrary,
     /// A kind in the motion library has no motions.
     #[error("kind `{0}` has no motions")]
     KindWithoutMotions(String),

@@ -19,6 +19,7 @@ use super::error::RuntimeError;
 use super::kernel::lanes::{small_whole_to_u32, Lanes, LANES};
 use super::rng::SpawnRng;
 use crate::wind::Medium;
+use crate::InvalidParameter;
 
 /// One sample of a motion table and the interval after it, as the per-frame kernel reads
 /// it: the pose at the sample and its change to the next sample, so that the linear
@@ -170,11 +171,11 @@ impl MotionLibrary {
     /// table interval, so the library could never hold a motion).
     pub fn new(sample_rate_hz: f32) -> Result<Self, RuntimeError> {
         if !(sample_rate_hz.is_finite() && (1.0..=10_000.0).contains(&sample_rate_hz)) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "sample_rate_hz",
-                value: sample_rate_hz as f64,
-                expected: "finite, in [1, 10000] Hz",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "sample_rate_hz",
+                sample_rate_hz,
+                "finite, in [1, 10000] Hz",
+            )));
         }
         Ok(MotionLibrary {
             sample_rate: sample_rate_hz,
@@ -193,18 +194,18 @@ impl MotionLibrary {
         tint: [f32; 4],
     ) -> Result<PetalKindId, RuntimeError> {
         if !(length.is_finite() && length > 0.0) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "length",
-                value: length as f64,
-                expected: "finite and > 0 m",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "length",
+                length,
+                "finite and > 0 m",
+            )));
         }
         if !tint.iter().all(|c| c.is_finite()) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "tint",
-                value: f64::NAN,
-                expected: "finite RGBA",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "tint",
+                tint,
+                "finite RGBA",
+            )));
         }
         self.kinds.push(PetalKind {
             name: name.into(),
@@ -221,11 +222,11 @@ impl MotionLibrary {
     /// Sets the width of `kind`, metres (finite, > 0); see [`PetalKind::width`].
     pub fn set_width(&mut self, kind: PetalKindId, width: f32) -> Result<(), RuntimeError> {
         if !(width.is_finite() && width > 0.0) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "width",
-                value: width as f64,
-                expected: "finite and > 0 m",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "width",
+                width,
+                "finite and > 0 m",
+            )));
         }
         let k = self
             .kinds
@@ -261,29 +262,29 @@ impl MotionLibrary {
             return Err(RuntimeError::UnknownKind(kind));
         }
         if kind + 1 != self.kinds.len() {
-            return Err(RuntimeError::InvalidParameter {
-                name: "kind",
-                value: kind as f64,
-                expected: "the most recently added kind",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "kind",
+                kind,
+                "the most recently added kind",
+            )));
         }
         let intervals = (duration as f64 * self.sample_rate as f64).floor();
         if !(duration.is_finite() && intervals >= 1.0) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "duration",
-                value: duration as f64,
-                expected: "finite and at least one sample interval",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "duration",
+                duration,
+                "finite and at least one sample interval",
+            )));
         }
         if self.spans.len() as f64 + intervals + 1.0 > MAX_LIBRARY_SAMPLES as f64 {
             return Err(RuntimeError::LibraryTooLarge);
         }
         if intervals > MAX_MOTION_INTERVALS as f64 {
-            return Err(RuntimeError::InvalidParameter {
-                name: "duration",
-                value: duration as f64,
-                expected: "at most MAX_MOTION_INTERVALS (2^22) sample intervals",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "duration",
+                duration,
+                "at most MAX_MOTION_INTERVALS (2^22) sample intervals",
+            )));
         }
         self.spans
             .try_reserve(intervals as usize + 1)
@@ -502,10 +503,10 @@ impl MotionLibrary {
         (lanes.map(|l| l.0), lanes.map(|l| l.1))
     }
 
-    /// Checks every kind has at least one motion.
+    /// Checks there is a kind and every kind has at least one motion.
     pub(crate) fn validate(&self) -> Result<(), RuntimeError> {
         if self.kinds.is_empty() {
-            return Err(RuntimeError::UnknownKind(0));
+            return Err(RuntimeError::EmptyLibrary);
         }
         for p in &self.kinds {
             if p.clip_count == 0 {
@@ -560,7 +561,7 @@ mod tests {
         ));
         assert!(matches!(
             lib.add_motion(p, 0.001, |t| (Vec3::new(0.0, -t, 0.0), Quat::IDENTITY)),
-            Err(RuntimeError::InvalidParameter { .. })
+            Err(RuntimeError::InvalidParameter(_))
         ));
         assert!(lib.spans.is_empty());
         assert!(matches!(
@@ -650,10 +651,10 @@ mod tests {
             .unwrap_err();
         assert!(matches!(
             err,
-            RuntimeError::InvalidParameter {
+            RuntimeError::InvalidParameter(InvalidParameter {
                 name: "duration",
                 ..
-            }
+            })
         ));
     }
 

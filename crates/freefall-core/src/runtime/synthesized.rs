@@ -6,6 +6,7 @@ use crate::wind::Medium;
 
 use super::error::RuntimeError;
 use super::motion_library::{MotionLibrary, PetalKindId};
+use crate::InvalidParameter;
 
 /// Seconds cut from the end of each synthesized fall before it enters the pool: the
 /// synthesizer turns the body flat over the last 0.15 s before touchdown, and the runtime
@@ -90,11 +91,11 @@ impl MotionLibrary {
             seed,
         } = falls;
         if count == 0 {
-            return Err(RuntimeError::InvalidParameter {
-                name: "count",
-                value: 0.0,
-                expected: ">= 1 motion",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "count",
+                count,
+                ">= 1 motion",
+            )));
         }
         let synth = synthesizer.clone().with_markov(preset.markov());
         let id = self.add_kind(preset.name, preset.body.length() as f32, tint)?;

@@ -8,6 +8,7 @@ use crate::runtime::emitter::EmitterArea;
 use crate::runtime::error::RuntimeError;
 use crate::runtime::kernel::life::Life;
 use crate::runtime::motion_library::PetalKindId;
+use crate::InvalidParameter;
 
 /// Standard gravity, m/s² (the relaxation time of a thrown petal is its descent speed / g).
 const G: f32 = 9.806_65;
@@ -141,11 +142,11 @@ impl PetalField {
         burst.area.validate(emitter)?;
         burst.area.check_ground(emitter, &*self.world.ground)?;
         if !burst.velocity.is_finite() {
-            return Err(RuntimeError::InvalidParameter {
-                name: "burst.velocity",
-                value: f64::NAN,
-                expected: "finite m/s",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "burst.velocity",
+                burst.velocity,
+                "finite m/s",
+            )));
         }
         if let Some(p) = burst.kind {
             if p >= self.library.kinds().len() {

@@ -20,6 +20,7 @@ use super::motion_library::{MotionLibrary, PetalKindId};
 use super::rng::SpawnRng;
 use crate::wind::{FluidWind, Medium, StillAir, WindSource};
 use crate::world::FlatGround;
+use crate::InvalidParameter;
 use burst::Kick;
 use clock::SubStepClock;
 
@@ -353,11 +354,11 @@ impl PetalField {
         }
         let frames = (f64::from(duration) / f64::from(frame)).ceil();
         if !(duration.is_finite() && duration >= 0.0 && frames <= f64::from(u32::MAX)) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "prewarm duration",
-                value: f64::from(duration),
-                expected: "finite, >= 0 s and at most u32::MAX frames",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "prewarm duration",
+                duration,
+                "finite, >= 0 s and at most u32::MAX frames",
+            )));
         }
         Ok(frames as u32)
     }
@@ -631,6 +632,18 @@ mod tests {
         // 10 000 petals on two threads: eight tasks (three with one fixed 4096-slot size).
         assert_eq!(10_000usize.div_ceil(chunk_len(10_000, 2)), 8);
         assert_eq!(chunk_len(1_000_000, 2), MAX_CHUNK);
+    }
+
+    #[test]
+    fn a_library_without_kinds_is_its_own_error_not_an_unknown_kind() {
+        let area = EmitterArea::Disk {
+            center: Vec3::new(0.0, HEIGHT, 0.0),
+            radius: 1.0,
+        };
+        let config = FieldConfig::new(0, vec![EmitterConfig::new(area, 1.0, 10, 0)]);
+        let err = PetalField::new(config, MotionLibrary::new(60.0).unwrap()).unwrap_err();
+        assert_eq!(err, RuntimeError::EmptyLibrary);
+        assert_eq!(err.to_string(), "the motion library has no petal kinds");
     }
 
     /// Release height of the test storms, m.

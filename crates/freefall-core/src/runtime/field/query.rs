@@ -11,6 +11,7 @@ use crate::runtime::error::RuntimeError;
 use crate::runtime::kernel::life::Life;
 use crate::runtime::motion_library::PetalKindId;
 use crate::runtime::rng::seed_key;
+use crate::InvalidParameter;
 
 /// Lifecycle phase of a slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -164,18 +165,18 @@ impl PetalField {
         radius: f32,
     ) -> Result<Option<(usize, Vec3)>, RuntimeError> {
         if !point.is_finite() {
-            return Err(RuntimeError::InvalidParameter {
-                name: "point",
-                value: f64::NAN,
-                expected: "finite metres",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "point",
+                point,
+                "finite metres",
+            )));
         }
         if !(radius.is_finite() && radius >= 0.0) {
-            return Err(RuntimeError::InvalidParameter {
-                name: "radius",
-                value: radius as f64,
-                expected: "finite and >= 0 m",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "radius",
+                radius,
+                "finite and >= 0 m",
+            )));
         }
         let mut best: Option<(usize, Vec3)> = None;
         let mut best_d2 = radius * radius;
