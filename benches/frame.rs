@@ -74,8 +74,11 @@ fn runtime_field(n: usize, wind: &Arc<WindField>) -> PetalField {
         min: Vec3::new(-20.0, 5.0, -20.0),
         max: Vec3::new(20.0, 25.0, 20.0),
     };
-    let mut petals = EmitterConfig::new(area, 1e9, n, 0);
-    petals.mix = vec![(0, 3.0), (1, 1.0)];
+    let mut petals = EmitterConfig::new(area, 1e9, n, MotionLibrary::DEMO_PETAL);
+    petals.mix = vec![
+        (MotionLibrary::DEMO_PETAL, 3.0),
+        (MotionLibrary::DEMO_CONFETTI, 1.0),
+    ];
     let mut cfg = FieldConfig::new(1, vec![petals]);
     cfg.orientation_noise.reference_speed = wind.gust_rms() as f32;
     let mut field = PetalField::new(cfg, MotionLibrary::demo(32, 1))

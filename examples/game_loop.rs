@@ -109,7 +109,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         caught += 1;
                         println!(
                             "t = {now:.2} s: caught a {} aged {:.2} s at {:.2?} m",
-                            field.motions().kinds()[petal_info.kind].name,
+                            field.motions().kinds()[petal_info.kind.index()].name,
                             petal_info.age,
                             position.to_array()
                         );
@@ -143,12 +143,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                  {} airborne",
                 now + f64::from(frame_dt),
                 field.time(),
-                per_kind[petal],
-                kinds[petal].name,
-                kinds[petal].aspect(),
-                per_kind[leaf],
-                kinds[leaf].name,
-                kinds[leaf].aspect(),
+                per_kind[petal.index()],
+                kinds[petal.index()].name,
+                kinds[petal.index()].aspect(),
+                per_kind[leaf.index()],
+                kinds[leaf.index()].name,
+                kinds[leaf.index()].aspect(),
                 field.airborne()
             );
         }

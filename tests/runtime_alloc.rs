@@ -68,8 +68,8 @@ fn field(pickup_speed: Option<f32>) -> PetalField {
     let mut cfg = FieldConfig::new(
         17,
         vec![
-            EmitterConfig::new(area, 5000.0, 20_000, 0),
-            EmitterConfig::new(area, 2000.0, 10_000, 1),
+            EmitterConfig::new(area, 5000.0, 20_000, MotionLibrary::DEMO_PETAL),
+            EmitterConfig::new(area, 2000.0, 10_000, MotionLibrary::DEMO_CONFETTI),
         ],
     );
     cfg.rest_duration = 0.3;

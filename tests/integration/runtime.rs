@@ -157,7 +157,15 @@ fn petals_land_lie_flat_fade_and_are_recycled() {
         center: Vec3::new(0.0, 1.0, 0.0),
         radius: 0.5,
     };
-    let mut cfg = FieldConfig::new(3, vec![EmitterConfig::new(area, 100.0, 200, 0)]);
+    let mut cfg = FieldConfig::new(
+        3,
+        vec![EmitterConfig::new(
+            area,
+            100.0,
+            200,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     cfg.rest_duration = 0.5;
     cfg.fade_duration = 0.5;
     let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 1))
@@ -195,7 +203,15 @@ fn wind_carries_petals_downwind() {
         center: Vec3::new(0.0, 50.0, 0.0),
         radius: 0.0,
     };
-    let mut cfg = FieldConfig::new(9, vec![EmitterConfig::new(area, 1e6, 500, 0)]);
+    let mut cfg = FieldConfig::new(
+        9,
+        vec![EmitterConfig::new(
+            area,
+            1e6,
+            500,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     cfg.orientation_noise.max_angle = 0.0;
     let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 1))
         .unwrap()
@@ -246,7 +262,7 @@ fn invalid_configs_are_rejected() {
         min: Vec3::ZERO,
         max: Vec3::ONE,
     };
-    let ok = EmitterConfig::new(area, 10.0, 10, 0);
+    let ok = EmitterConfig::new(area, 10.0, 10, MotionLibrary::DEMO_PETAL);
     type Expect = fn(&RuntimeError) -> bool;
     let cases: Vec<(FieldConfig, Expect)> = vec![
         (FieldConfig::new(0, vec![]), |e| {
@@ -276,7 +292,7 @@ fn invalid_configs_are_rejected() {
             FieldConfig::new(
                 0,
                 vec![EmitterConfig {
-                    mix: vec![(7, 1.0)],
+                    mix: vec![(crate::fixtures::kind_unknown_to_the_demo(), 1.0)],
                     ..ok.clone()
                 }],
             ),

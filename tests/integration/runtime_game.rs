@@ -184,11 +184,11 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
         min: Vec3::new(0.0, 1.0, 0.0),
         max: Vec3::new(1.0, 2.0, 1.0),
     };
-    let confetti = Burst::in_area(area, 300).with_kind(1);
+    let confetti = Burst::in_area(area, 300).with_kind(MotionLibrary::DEMO_CONFETTI);
     assert_eq!(f.burst(1, &confetti).unwrap(), 300);
     for slot in f.emitter_slots(1).unwrap() {
         if let Some(p) = f.petal(slot).unwrap() {
-            assert_eq!((p.kind, p.emitter), (1, 1));
+            assert_eq!((p.kind, p.emitter), (MotionLibrary::DEMO_CONFETTI, 1));
             assert!((0.0..=1.0).contains(&p.position.x) && (1.0..=2.0).contains(&p.position.y));
         }
     }
@@ -204,11 +204,12 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
         f.burst(1, &nan),
         Err(RuntimeError::InvalidParameter(_))
     ));
-    let unknown = Burst::at_point(tree, 5).with_kind(9);
-    assert!(matches!(
+    let foreign = crate::fixtures::kind_unknown_to_the_demo();
+    let unknown = Burst::at_point(tree, 5).with_kind(foreign);
+    assert_eq!(
         f.burst(1, &unknown),
-        Err(RuntimeError::UnknownKind(9))
-    ));
+        Err(RuntimeError::UnknownKind(foreign))
+    );
     assert!(matches!(
         f.burst(7, &Burst::at_point(tree, 5)),
         Err(RuntimeError::UnknownEmitter(7))
@@ -224,7 +225,15 @@ fn a_thrown_burst_travels_velocity_times_the_relaxation_time_further() {
         center: Vec3::new(0.0, 50.0, 0.0),
         radius: 0.0,
     };
-    let mut cfg = FieldConfig::new(6, vec![EmitterConfig::new(area, 0.0, 200, 0)]);
+    let mut cfg = FieldConfig::new(
+        6,
+        vec![EmitterConfig::new(
+            area,
+            0.0,
+            200,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     cfg.orientation_noise.max_angle = 0.0;
     let make = || {
         PetalField::new(cfg.clone(), MotionLibrary::demo(8, 3))
@@ -340,7 +349,7 @@ fn slot_queries_report_phase_emitter_kind_and_age() {
                 Some(p) => {
                     assert_eq!(p.phase, phase);
                     assert_eq!(p.emitter, usize::from(slot >= 2000));
-                    assert_eq!(p.kind, f.slot_kinds()[slot] as usize);
+                    assert_eq!(p.kind.index(), f.slot_kinds()[slot] as usize);
                     assert!(p.age >= 0.0 && p.age <= f.time());
                     assert_eq!(p.position, Vec3::from_array(f.instances()[slot].position));
                     if p.phase == Phase::Resting {
@@ -348,7 +357,7 @@ fn slot_queries_report_phase_emitter_kind_and_age() {
                     }
                     // Emitter 0 releases only petals (kind 0).
                     if p.emitter == 0 {
-                        assert_eq!(p.kind, 0);
+                        assert_eq!(p.kind, MotionLibrary::DEMO_PETAL);
                     }
                 }
             }
@@ -511,7 +520,12 @@ fn reconfiguring_keeps_live_petals() {
         Err(RuntimeError::BudgetShrink { .. })
     ));
     let added = f
-        .add_emitter(EmitterConfig::new(far, 100.0, 50, 1))
+        .add_emitter(EmitterConfig::new(
+            far,
+            100.0,
+            50,
+            MotionLibrary::DEMO_CONFETTI,
+        ))
         .unwrap();
     assert_eq!(f.emitter_slots(added).unwrap(), 3500..3550);
     for _ in 0..60 {

@@ -63,7 +63,15 @@ fn petals_land_on_a_heightfield_and_a_slope_and_lie_along_the_normal() {
         Arc::new(SlopedGround::rising(Vec3::ZERO, Vec2::new(1.0, 0.5), 0.35).unwrap()),
     ];
     for ground in grounds {
-        let mut cfg = FieldConfig::new(5, vec![EmitterConfig::new(disk(3.0, 2.0), 400.0, 2000, 0)]);
+        let mut cfg = FieldConfig::new(
+            5,
+            vec![EmitterConfig::new(
+                disk(3.0, 2.0),
+                400.0,
+                2000,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         cfg.rest_duration = 5.0;
         let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 2))
             .unwrap()
@@ -89,7 +97,15 @@ fn petals_land_on_a_heightfield_and_a_slope_and_lie_along_the_normal() {
 
 #[test]
 fn emitters_below_the_ground_are_refused() {
-    let cfg = FieldConfig::new(1, vec![EmitterConfig::new(disk(0.5, 3.0), 10.0, 10, 0)]);
+    let cfg = FieldConfig::new(
+        1,
+        vec![EmitterConfig::new(
+            disk(0.5, 3.0),
+            10.0,
+            10,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     let field = PetalField::new(cfg, MotionLibrary::demo(4, 1)).unwrap();
     // The hills reach 0.6 m: a disk at 0.5 m cuts them.
     let err = field.with_ground(hills()).unwrap_err();
@@ -98,7 +114,15 @@ fn emitters_below_the_ground_are_refused() {
         "{err}"
     );
     // Below a flat ground too, and the field keeps its ground after a refusal.
-    let cfg = FieldConfig::new(1, vec![EmitterConfig::new(disk(2.0, 1.0), 10.0, 10, 0)]);
+    let cfg = FieldConfig::new(
+        1,
+        vec![EmitterConfig::new(
+            disk(2.0, 1.0),
+            10.0,
+            10,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     let mut field = PetalField::new(cfg, MotionLibrary::demo(4, 1))
         .unwrap()
         .with_ground(FlatGround::new(-1.0).unwrap())
@@ -115,7 +139,7 @@ fn emitters_below_the_ground_are_refused() {
         field.burst(0, &Burst::at_point(Vec3::new(0.0, -2.0, 0.0), 3)),
         Err(RuntimeError::EmitterBelowGround { .. })
     ));
-    let low = EmitterConfig::new(disk(-3.0, 1.0), 1.0, 4, 0);
+    let low = EmitterConfig::new(disk(-3.0, 1.0), 1.0, 4, MotionLibrary::DEMO_PETAL);
     assert!(matches!(
         field.add_emitter(low),
         Err(RuntimeError::EmitterBelowGround { emitter: 1, .. })
@@ -163,7 +187,12 @@ fn furnished_storm(budget: usize, seed: u64) -> PetalField {
     };
     let mut cfg = FieldConfig::new(
         seed,
-        vec![EmitterConfig::new(area, budget as f32, budget, 0)],
+        vec![EmitterConfig::new(
+            area,
+            budget as f32,
+            budget,
+            MotionLibrary::DEMO_PETAL,
+        )],
     );
     cfg.rest_duration = 1.5;
     cfg.fade_duration = 0.5;
@@ -307,7 +336,15 @@ fn the_world_gives_the_same_bits_on_one_and_two_threads() {
 #[test]
 fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
     let threshold = 3.0;
-    let mut cfg = FieldConfig::new(2, vec![EmitterConfig::new(disk(1.0, 3.0), 0.0, 3000, 0)]);
+    let mut cfg = FieldConfig::new(
+        2,
+        vec![EmitterConfig::new(
+            disk(1.0, 3.0),
+            0.0,
+            3000,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     cfg.rest_duration = 100.0;
     cfg.pickup_speed = Some(threshold);
     cfg.wind_refresh_interval = 1;
@@ -370,11 +407,13 @@ fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
 #[test]
 fn a_water_kind_is_carried_by_the_current_not_by_the_air() {
     let mut motions = MotionLibrary::demo(8, 6);
-    motions.set_medium(1, Medium::Water).unwrap();
+    motions
+        .set_medium(MotionLibrary::DEMO_CONFETTI, Medium::Water)
+        .unwrap();
     assert_eq!(motions.kinds()[0].medium, Medium::Air);
     let emitters = vec![
-        EmitterConfig::new(disk(8.0, 1.0), 0.0, 500, 0),
-        EmitterConfig::new(disk(8.0, 1.0), 0.0, 500, 1),
+        EmitterConfig::new(disk(8.0, 1.0), 0.0, 500, MotionLibrary::DEMO_PETAL),
+        EmitterConfig::new(disk(8.0, 1.0), 0.0, 500, MotionLibrary::DEMO_CONFETTI),
     ];
     let run = |air: Vec3, current: Vec3| {
         let mut field = PetalField::new(FieldConfig::new(9, emitters.clone()), motions.clone())
@@ -429,7 +468,15 @@ fn resting_petals_lie_wholly_above_the_hills_and_the_table_top() {
         min: Vec3::new(-1.0, 2.5, -0.8),
         max: Vec3::new(1.5, 3.0, 0.8),
     };
-    let mut cfg = FieldConfig::new(3, vec![EmitterConfig::new(area, 600.0, 1500, 0)]);
+    let mut cfg = FieldConfig::new(
+        3,
+        vec![EmitterConfig::new(
+            area,
+            600.0,
+            1500,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     cfg.rest_duration = 10.0;
     let library = MotionLibrary::demo(8, 2);
     let kinds: Vec<f32> = library.kinds().iter().map(|k| k.aspect()).collect();
@@ -492,7 +539,15 @@ fn no_speed_carries_a_petal_through_a_thin_slab() {
     // A 1 cm slab, 3 × 3 m, its top at 1 m.
     let slab = Collider::cuboid(Vec3::new(0.0, 0.995, 0.0), Vec3::new(1.5, 0.005, 1.5));
     for speed in [3.0f32, 10.0, 30.0] {
-        let cfg = FieldConfig::new(8, vec![EmitterConfig::new(disk(2.0, 0.1), 0.0, 500, 0)]);
+        let cfg = FieldConfig::new(
+            8,
+            vec![EmitterConfig::new(
+                disk(2.0, 0.1),
+                0.0,
+                500,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(cfg, MotionLibrary::demo(8, 2))
             .unwrap()
             .with_wind(StillAir);
@@ -535,7 +590,15 @@ fn a_gust_lifts_petals_in_a_dip_as_on_a_rise() {
         .map(|k| 0.8 * ((k % n) as f32 * 0.25 - 4.0).tanh())
         .collect();
     let terrain = Arc::new(Heightfield::new(Vec2::new(-4.0, -3.0), 0.25, n, m, &heights).unwrap());
-    let mut cfg = FieldConfig::new(4, vec![EmitterConfig::new(disk(2.0, 3.5), 0.0, 2000, 0)]);
+    let mut cfg = FieldConfig::new(
+        4,
+        vec![EmitterConfig::new(
+            disk(2.0, 3.5),
+            0.0,
+            2000,
+            MotionLibrary::DEMO_PETAL,
+        )],
+    );
     cfg.rest_duration = 100.0;
     cfg.pickup_speed = Some(1.5);
     cfg.wind_refresh_interval = 1;

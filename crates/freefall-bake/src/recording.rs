@@ -802,7 +802,15 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 100.0, 100_000, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(
+                area,
+                100.0,
+                100_000,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(config, motions).unwrap();
         let appearance = Appearance::of_preset(&Preset::by_name("petal").unwrap());
         let err = Bake::record(&mut field, 1000.0, 30.0, appearance, |_, _| {}).unwrap_err();
@@ -818,7 +826,15 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 100.0, 10, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(
+                area,
+                100.0,
+                10,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(config, motions).unwrap();
         let good = Appearance::of_preset(&Preset::by_name("petal").unwrap());
         for bad in [
@@ -852,7 +868,10 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 0.0, 10, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(area, 0.0, 10, MotionLibrary::DEMO_PETAL)],
+        );
         let mut field = PetalField::new(config, MotionLibrary::demo(2, 1)).unwrap();
         let appearance = Appearance::of_preset(&Preset::by_name("petal").unwrap());
         let bake = Bake::record(&mut field, 1.0, 10.0, appearance, |_, _| {}).unwrap();

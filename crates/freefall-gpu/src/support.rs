@@ -50,7 +50,7 @@ pub enum Unsupported {
 /// use freefall_core::wind::SineGusts;
 /// use freefall_gpu::{unsupported, Unsupported};
 /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
-/// let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 10.0, 100, 0)]);
+/// let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 10.0, 100, MotionLibrary::DEMO_PETAL)]);
 /// let field = PetalField::new(config, MotionLibrary::demo(2, 1))?;
 /// assert_eq!(unsupported(&field), None);
 /// let gusty = field.with_wind(SineGusts { mean: Vec3::X, amplitude: 0.5, wavelength: 3.0 });
@@ -100,7 +100,15 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 10.0, 100, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(
+                area,
+                10.0,
+                100,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         PetalField::new(config, motions).unwrap()
     }
 
@@ -119,7 +127,8 @@ mod tests {
         config.pickup_speed = Some(3.0);
         let pickup = PetalField::new(config, MotionLibrary::demo(2, 1)).unwrap();
         let mut wet = MotionLibrary::demo(2, 1);
-        wet.set_medium(1, Medium::Water).unwrap();
+        wet.set_medium(MotionLibrary::DEMO_CONFETTI, Medium::Water)
+            .unwrap();
         let wet = field(wet);
         for refused in [low, table, pickup, wet] {
             assert!(matches!(unsupported(&refused), Some(Unsupported::World(_))));

@@ -40,7 +40,7 @@ impl GpuTables {
     /// use freefall_gpu::GpuTables;
     /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
     /// let field = PetalField::new(
-    ///     FieldConfig::new(7, vec![EmitterConfig::new(area, 100.0, 500, 0)]),
+    ///     FieldConfig::new(7, vec![EmitterConfig::new(area, 100.0, 500, MotionLibrary::DEMO_PETAL)]),
     ///     MotionLibrary::demo(4, 1),
     /// )?;
     /// let tables = GpuTables::new(&field);
@@ -59,7 +59,7 @@ impl GpuTables {
                 first: poses.len() as u32,
                 intervals: clip.intervals,
                 duration: clip.duration,
-                kind: clip.kind as u32,
+                kind: clip.kind.index() as u32,
                 loop_offset: clip.loop_offset.to_array(),
                 pad: 0.0,
             });
@@ -87,7 +87,7 @@ impl GpuTables {
                 let mix_first = mix.len() as u32;
                 mix.extend(e.kind_mix.iter().map(|&(cumulative, kind)| GpuMixEntry {
                     cumulative,
-                    kind: kind as u32,
+                    kind: kind.index() as u32,
                     pad: [0; 2],
                 }));
                 let (area_kind, area_a, area_b) = match e.area {
@@ -154,8 +154,11 @@ mod tests {
             min: Vec3::new(-1.0, 2.0, -1.0),
             max: Vec3::new(1.0, 3.0, 1.0),
         };
-        let mut e = EmitterConfig::new(area, 50.0, 100, 0);
-        e.mix = vec![(0, 1.0), (1, 3.0)];
+        let mut e = EmitterConfig::new(area, 50.0, 100, MotionLibrary::DEMO_PETAL);
+        e.mix = vec![
+            (MotionLibrary::DEMO_PETAL, 1.0),
+            (MotionLibrary::DEMO_CONFETTI, 3.0),
+        ];
         e.soft_cap = Some(80);
         let mut config = FieldConfig::new(3, vec![e]);
         config.stepping = stepping;

@@ -47,7 +47,7 @@ fn field(n: usize) -> PetalField {
         center: Vec3::new(0.0, 3.0, 0.0),
         radius: 4.0,
     };
-    let emitter = EmitterConfig::new(area, n as f32 / 6.0, n, 0);
+    let emitter = EmitterConfig::new(area, n as f32 / 6.0, n, MotionLibrary::DEMO_PETAL);
     let wind = WindField::generate(&WindFieldConfig {
         layout: FieldLayout::Plane,
         size: 128,

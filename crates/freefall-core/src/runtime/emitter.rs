@@ -3,7 +3,8 @@
 use glam::{Vec2, Vec3};
 
 use super::error::RuntimeError;
-use super::motion_library::{MotionLibrary, PetalKindId};
+use super::ids::PetalKindId;
+use super::motion_library::MotionLibrary;
 use super::rng::SpawnRng;
 use crate::world::{within_extent, Ground, MAX_EXTENT};
 
@@ -100,6 +101,22 @@ impl EmitterArea {
 }
 
 /// One emitter of a [`super::FieldConfig`].
+///
+/// The fields are public so that an emitter is written as [`EmitterConfig::new`] with
+/// struct-update syntax for whatever differs from its defaults; that is the intended style:
+///
+/// ```
+/// use freefall_core::glam::Vec3;
+/// use freefall_core::runtime::{EmitterArea, EmitterConfig, MotionLibrary};
+/// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
+/// let (petal, confetti) = (MotionLibrary::DEMO_PETAL, MotionLibrary::DEMO_CONFETTI);
+/// let emitter = EmitterConfig {
+///     soft_cap: Some(80),
+///     mix: vec![(petal, 3.0), (confetti, 1.0)],
+///     ..EmitterConfig::new(area, 40.0, 100, petal)
+/// };
+/// assert_eq!(emitter.budget, 100);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct EmitterConfig {
     /// Where release points are drawn.
@@ -136,7 +153,6 @@ impl EmitterConfig {
     }
 }
 
-/// Run-time state of an emitter: its slice of the petal arrays and its spawn clock.
 /// An emitter as it stands ([`super::PetalField::emitter_settings`]): its configuration with
 /// every later change applied, in the form the spawn rule uses. A backend that spawns the
 /// petals elsewhere (a compute shader) reads this rather than the [`EmitterConfig`] it was
@@ -159,6 +175,7 @@ pub struct EmitterSettings {
     pub kind_mix: Vec<(f32, PetalKindId)>,
 }
 
+/// Run-time state of an emitter: its slice of the petal arrays and its spawn clock.
 #[derive(Clone, Debug)]
 pub(crate) struct EmitterState {
     pub(crate) area: EmitterArea,
@@ -211,7 +228,7 @@ impl EmitterState {
         // (two weights of 3e38 were refused as "all 0").
         let mut total = 0.0f64;
         for &(kind, weight) in &config.mix {
-            if kind >= library.kinds().len() {
+            if kind.index() >= library.kinds().len() {
                 return Err(mix_err("unknown kind"));
             }
             if !(weight.is_finite() && weight >= 0.0) {
@@ -247,7 +264,7 @@ impl EmitterState {
         })
     }
 
-    /// Picks a kind for a uniform draw `u` in [0, 1).
+    /// The emitter as it stands, for [`super::PetalField::emitter_settings`].
     pub(crate) fn settings(&self) -> EmitterSettings {
         EmitterSettings {
             area: self.area,
@@ -259,6 +276,7 @@ impl EmitterState {
         }
     }
 
+    /// Picks a kind for a uniform draw `u` in [0, 1).
     pub(crate) fn pick_kind(&self, u: f32) -> PetalKindId {
         self.mix
             .iter()
@@ -297,12 +315,18 @@ mod tests {
             center: glam::Vec3::new(0.0, 2.0, 0.0),
             radius: 1.0,
         };
-        let mut config = EmitterConfig::new(area, 10.0, 10, 0);
-        config.mix = vec![(0, 3e38), (1, 3e38)];
+        let mut config = EmitterConfig::new(area, 10.0, 10, MotionLibrary::DEMO_PETAL);
+        config.mix = vec![
+            (MotionLibrary::DEMO_PETAL, 3e38),
+            (MotionLibrary::DEMO_CONFETTI, 3e38),
+        ];
         let state = EmitterState::new(&config, 0, 0, &library).unwrap();
-        assert_eq!(state.pick_kind(0.25), 0);
-        assert_eq!(state.pick_kind(0.75), 1);
-        config.mix = vec![(0, 0.0), (1, 0.0)];
+        assert_eq!(state.pick_kind(0.25), MotionLibrary::DEMO_PETAL);
+        assert_eq!(state.pick_kind(0.75), MotionLibrary::DEMO_CONFETTI);
+        config.mix = vec![
+            (MotionLibrary::DEMO_PETAL, 0.0),
+            (MotionLibrary::DEMO_CONFETTI, 0.0),
+        ];
         let err = EmitterState::new(&config, 0, 0, &library).unwrap_err();
         assert!(err.to_string().contains("must not all be 0"), "{err}");
     }

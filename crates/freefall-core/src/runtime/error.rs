@@ -62,7 +62,7 @@ pub enum RuntimeError {
     InvalidParameter(#[from] InvalidParameter),
     /// A kind referenced by index does not exist in the motion library.
     #[error("motion library has no kind {0}")]
-    UnknownKind(usize),
+    UnknownKind(super::PetalKindId),
     /// The motion library has no kinds at all, so a field has nothing to spawn.
     #[error("the motion library has no petal kinds")]
     EmptyLibrary,

@@ -31,6 +31,7 @@ mod config;
 mod emitter;
 mod error;
 mod field;
+mod ids;
 mod instance;
 mod kernel;
 mod motion_library;
@@ -46,10 +47,11 @@ pub use field::clock::{SubStepClock, SubSteps};
 pub use field::control::Removal;
 pub use field::query::{Petal, Phase};
 pub use field::{PetalField, MAX_TOTAL_BUDGET, SPAWN_PROBE};
+pub use ids::{EmitterId, PetalKindId, SlotId};
 pub use instance::{Instance, InstanceTransform};
 pub use kernel::world::ColliderHandle;
 pub use motion_library::{
-    MotionClip, MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
+    MotionClip, MotionLibrary, PetalKind, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
 };
 pub use petal_mesh::{MeshOutline, PetalMesh, PetalVertex, REST_CLEARANCE};
 pub use synthesized::{SynthesizedFalls, LANDING_TRIM};

@@ -16,6 +16,7 @@
 use glam::{Quat, Vec3, Vec4};
 
 use super::error::RuntimeError;
+use super::ids::PetalKindId;
 use super::kernel::lanes::{small_whole_to_u32, Lanes, LANES};
 use super::rng::SpawnRng;
 use crate::wind::Medium;
@@ -137,9 +138,6 @@ pub struct MotionClip {
     pub loop_offset: Vec3,
 }
 
-/// Identifies a kind within a [`MotionLibrary`] (its index).
-pub type PetalKindId = usize;
-
 /// Pose tables of every motion of every kind, sampled at one fixed rate.
 ///
 /// Build one with [`MotionLibrary::new`], [`MotionLibrary::add_kind`] and
@@ -166,6 +164,11 @@ pub const MAX_LIBRARY_SAMPLES: usize = 1 << 26;
 pub const MAX_MOTION_INTERVALS: u32 = 1 << 22;
 
 impl MotionLibrary {
+    /// The `"petal"` kind of [`MotionLibrary::demo`].
+    pub const DEMO_PETAL: PetalKindId = PetalKindId::new(0);
+    /// The `"confetti"` kind of [`MotionLibrary::demo`].
+    pub const DEMO_CONFETTI: PetalKindId = PetalKindId::new(1);
+
     /// An empty library sampling every motion at `sample_rate_hz` (e.g. 60 Hz; must be
     /// finite and in [1, 10 000]: below 1 Hz a fall of a few seconds would not fill one
     /// table interval, so the library could never hold a motion).
@@ -216,7 +219,7 @@ impl MotionLibrary {
             first_clip: self.clips.len() as u32,
             clip_count: 0,
         });
-        Ok(self.kinds.len() - 1)
+        Ok(PetalKindId::new(self.kinds.len() - 1))
     }
 
     /// Sets the width of `kind`, metres (finite, > 0); see [`PetalKind::width`].
@@ -230,7 +233,7 @@ impl MotionLibrary {
         }
         let k = self
             .kinds
-            .get_mut(kind)
+            .get_mut(kind.index())
             .ok_or(RuntimeError::UnknownKind(kind))?;
         k.width = width;
         Ok(())
@@ -240,7 +243,7 @@ impl MotionLibrary {
     pub fn set_medium(&mut self, kind: PetalKindId, medium: Medium) -> Result<(), RuntimeError> {
         let k = self
             .kinds
-            .get_mut(kind)
+            .get_mut(kind.index())
             .ok_or(RuntimeError::UnknownKind(kind))?;
         k.medium = medium;
         Ok(())
@@ -258,16 +261,17 @@ impl MotionLibrary {
         duration: f32,
         mut pose: impl FnMut(f32) -> (Vec3, Quat),
     ) -> Result<(), RuntimeError> {
-        if kind >= self.kinds.len() {
+        if kind.index() >= self.kinds.len() {
             return Err(RuntimeError::UnknownKind(kind));
         }
-        if kind + 1 != self.kinds.len() {
+        if kind.index() + 1 != self.kinds.len() {
             return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
                 "kind",
                 kind,
                 "the most recently added kind",
             )));
         }
+        let kind = kind.index();
         let intervals = (duration as f64 * self.sample_rate as f64).floor();
         if !(duration.is_finite() && intervals >= 1.0) {
             return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
@@ -351,6 +355,7 @@ impl MotionLibrary {
         let petal = lib
             .add_kind("petal", 0.03, [1.0, 0.72, 0.80, 1.0])
             .expect("valid kind");
+        debug_assert_eq!(petal, Self::DEMO_PETAL);
         lib.set_width(petal, 0.02).expect("valid width");
         for m in 0..n {
             let mut rng = SpawnRng::new(seed, m as u32, 0);
@@ -373,6 +378,7 @@ impl MotionLibrary {
         let confetti = lib
             .add_kind("confetti", 0.015, [1.0, 0.84, 0.25, 1.0])
             .expect("valid kind");
+        debug_assert_eq!(confetti, Self::DEMO_CONFETTI);
         lib.set_width(confetti, 0.01).expect("valid width");
         for m in 0..n {
             let mut rng = SpawnRng::new(seed, m as u32, 1);
@@ -408,7 +414,7 @@ impl MotionLibrary {
     /// `None` past [`MotionLibrary::motion_count`].
     pub fn clip(&self, index: usize) -> Option<MotionClip> {
         self.clips.get(index).map(|c| MotionClip {
-            kind: c.kind as PetalKindId,
+            kind: PetalKindId::new(c.kind as usize),
             intervals: c.intervals,
             duration: c.duration,
             loop_offset: c.loop_offset,
@@ -590,8 +596,8 @@ mod tests {
         };
         let budget = crate::runtime::MAX_TOTAL_BUDGET as usize;
         let emitters = vec![
-            crate::runtime::EmitterConfig::new(area, 1.0, budget, 0),
-            crate::runtime::EmitterConfig::new(area, 1.0, 1, 0),
+            crate::runtime::EmitterConfig::new(area, 1.0, budget, MotionLibrary::DEMO_PETAL),
+            crate::runtime::EmitterConfig::new(area, 1.0, 1, MotionLibrary::DEMO_PETAL),
         ];
         let config = crate::runtime::FieldConfig::new(1, emitters);
         let r = crate::runtime::PetalField::new(config, MotionLibrary::demo(8, 1));

@@ -5,7 +5,8 @@ use crate::synthesis::{Preset, Release, Synthesizer};
 use crate::wind::Medium;
 
 use super::error::RuntimeError;
-use super::motion_library::{MotionLibrary, PetalKindId};
+use super::ids::PetalKindId;
+use super::motion_library::MotionLibrary;
 use crate::InvalidParameter;
 
 /// Seconds cut from the end of each synthesized fall before it enters the pool: the
@@ -160,10 +161,10 @@ mod tests {
             ..SynthesizedFalls::default()
         };
         let id = lib.add_synthesized(&synth, &preset, &falls).unwrap();
-        assert_eq!(lib.kinds()[id].motion_count(), 4);
-        assert_eq!(lib.kinds()[id].length, preset.body.length() as f32);
-        assert_eq!(lib.kinds()[id].width, preset.body.width() as f32);
-        assert_eq!(lib.kinds()[id].medium, Medium::Air);
+        assert_eq!(lib.kinds()[id.index()].motion_count(), 4);
+        assert_eq!(lib.kinds()[id.index()].length, preset.body.length() as f32);
+        assert_eq!(lib.kinds()[id.index()].width, preset.body.width() as f32);
+        assert_eq!(lib.kinds()[id.index()].medium, Medium::Air);
         for clip in &lib.clips {
             // The synthesized fall goes from 3 m to the ground; trimming the last 0.25 s
             // leaves most of the 3 m drop (a petal descends ~1 m/s: at most ~0.3 m lost,
@@ -181,7 +182,7 @@ mod tests {
         let coin = lib
             .add_synthesized(&synth, &Preset::coin(), &short)
             .unwrap();
-        assert_eq!(lib.kinds()[coin].medium, Medium::Water);
+        assert_eq!(lib.kinds()[coin.index()].medium, Medium::Water);
     }
 
     /// Issue 29 item 9: `seed: u64::MAX, count: 2` overflowed `seed + k` (a panic in debug).
@@ -201,7 +202,7 @@ mod tests {
         let id = lib
             .add_synthesized(&synth, &Preset::petal(), &falls)
             .unwrap();
-        assert_eq!(lib.kinds()[id].motion_count(), 2);
+        assert_eq!(lib.kinds()[id.index()].motion_count(), 2);
     }
 
     /// A petal that outlives its clip loops it: across every seam the position moves on

@@ -50,10 +50,16 @@ fn field_in(layout: FieldLayout, size: usize) -> (PetalField, Arc<WindField>) {
         min: Vec3::new(1.0, 2.0, -1.0),
         max: Vec3::new(2.5, 3.5, 1.0),
     };
-    let mut mixed = EmitterConfig::new(boxed, 150.0, 600, 0);
-    mixed.mix = vec![(0, 1.0), (1, 2.0)];
+    let mut mixed = EmitterConfig::new(boxed, 150.0, 600, MotionLibrary::DEMO_PETAL);
+    mixed.mix = vec![
+        (MotionLibrary::DEMO_PETAL, 1.0),
+        (MotionLibrary::DEMO_CONFETTI, 2.0),
+    ];
     mixed.soft_cap = Some(400);
-    let emitters = vec![EmitterConfig::new(disk, 180.0, 1400, 0), mixed];
+    let emitters = vec![
+        EmitterConfig::new(disk, 180.0, 1400, MotionLibrary::DEMO_PETAL),
+        mixed,
+    ];
     let config = FieldConfig::new(11, emitters);
     let wind = Arc::new(
         WindField::generate(&WindFieldConfig {

@@ -6,8 +6,8 @@ use glam::Vec3;
 use super::PetalField;
 use crate::runtime::emitter::EmitterArea;
 use crate::runtime::error::RuntimeError;
+use crate::runtime::ids::PetalKindId;
 use crate::runtime::kernel::life::Life;
-use crate::runtime::motion_library::PetalKindId;
 use crate::InvalidParameter;
 
 /// Standard gravity, m/s² (the relaxation time of a thrown petal is its descent speed / g).
@@ -149,7 +149,7 @@ impl PetalField {
             )));
         }
         if let Some(p) = burst.kind {
-            if p >= self.library.kinds().len() {
+            if p.index() >= self.library.kinds().len() {
                 return Err(RuntimeError::UnknownKind(p));
             }
         }
@@ -227,7 +227,15 @@ mod extent_tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(3, vec![EmitterConfig::new(area, 0.0, 100, 0)]);
+        let config = FieldConfig::new(
+            3,
+            vec![EmitterConfig::new(
+                area,
+                0.0,
+                100,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(config, MotionLibrary::demo(2, 1)).unwrap();
         let huge = EmitterArea::Box {
             min: Vec3::new(-3e38, 1.0, -3e38),

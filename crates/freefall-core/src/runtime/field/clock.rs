@@ -132,7 +132,15 @@ mod tests {
         };
         let config = FieldConfig {
             stepping,
-            ..FieldConfig::new(5, vec![EmitterConfig::new(disk, 30.0, 64, 1)])
+            ..FieldConfig::new(
+                5,
+                vec![EmitterConfig::new(
+                    disk,
+                    30.0,
+                    64,
+                    MotionLibrary::DEMO_CONFETTI,
+                )],
+            )
         };
         PetalField::new(config, MotionLibrary::demo(2, 3)).unwrap()
     }

@@ -152,10 +152,10 @@ impl PetalField {
     /// use freefall_core::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
     /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
     /// let mut field = PetalField::new(
-    ///     FieldConfig::new(1, vec![EmitterConfig::new(area, 50.0, 100, 0)]),
+    ///     FieldConfig::new(1, vec![EmitterConfig::new(area, 50.0, 100, MotionLibrary::DEMO_PETAL)]),
     ///     MotionLibrary::demo(2, 1),
     /// )?;
-    /// let tree = field.add_emitter(EmitterConfig::new(area, 50.0, 400, 0))?;
+    /// let tree = field.add_emitter(EmitterConfig::new(area, 50.0, 400, MotionLibrary::DEMO_PETAL))?;
     /// field.step(1.0 / 60.0)?;
     /// assert_eq!(field.remove_emitter(tree)?, 100..500);
     /// assert_eq!((field.capacity(), field.emitter_count()), (100, 1));
@@ -243,7 +243,15 @@ mod tests {
     }
 
     fn field() -> PetalField {
-        let cfg = FieldConfig::new(5, vec![EmitterConfig::new(area(0.0), 120.0, 300, 0)]);
+        let cfg = FieldConfig::new(
+            5,
+            vec![EmitterConfig::new(
+                area(0.0),
+                120.0,
+                300,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         PetalField::new(cfg, MotionLibrary::demo(4, 2)).unwrap()
     }
 
@@ -257,7 +265,12 @@ mod tests {
         let mut allocated = None;
         for cycle in 0..1000 {
             let tree = cycled
-                .add_emitter(EmitterConfig::new(area(3.0), 600.0, 200 + cycle % 7, 0))
+                .add_emitter(EmitterConfig::new(
+                    area(3.0),
+                    600.0,
+                    200 + cycle % 7,
+                    MotionLibrary::DEMO_PETAL,
+                ))
                 .unwrap();
             assert_eq!(tree, 1);
             // Petals from the extra emitter, some of them thrown (kicks to drop).
@@ -297,10 +310,20 @@ mod tests {
     fn a_later_emitter_keeps_its_petals_when_an_earlier_one_goes() {
         let mut f = field();
         let middle = f
-            .add_emitter(EmitterConfig::new(area(2.0), 200.0, 50, 0))
+            .add_emitter(EmitterConfig::new(
+                area(2.0),
+                200.0,
+                50,
+                MotionLibrary::DEMO_PETAL,
+            ))
             .unwrap();
         let last = f
-            .add_emitter(EmitterConfig::new(area(-2.0), 200.0, 70, 0))
+            .add_emitter(EmitterConfig::new(
+                area(-2.0),
+                200.0,
+                70,
+                MotionLibrary::DEMO_PETAL,
+            ))
             .unwrap();
         for _ in 0..30 {
             f.step(1.0 / 60.0).unwrap();

@@ -86,8 +86,11 @@ fn furnished_field() -> PetalField {
         min: Vec3::new(-10.0, 2.0, -10.0),
         max: Vec3::new(10.0, 7.0, 10.0),
     };
-    let mut emitter = EmitterConfig::new(area, 400.0, 2003, 0);
-    emitter.mix = vec![(0, 3.0), (1, 1.0)];
+    let mut emitter = EmitterConfig::new(area, 400.0, 2003, MotionLibrary::DEMO_PETAL);
+    emitter.mix = vec![
+        (MotionLibrary::DEMO_PETAL, 3.0),
+        (MotionLibrary::DEMO_CONFETTI, 1.0),
+    ];
     let mut config = FieldConfig::new(11, vec![emitter]);
     config.rest_duration = 1.5;
     config.fade_duration = 0.5;
@@ -95,7 +98,9 @@ fn furnished_field() -> PetalField {
     config.pickup_speed = Some(2.5);
     config.orientation_noise.reference_speed = 1.0;
     let mut motions = MotionLibrary::demo(6, 4);
-    motions.set_medium(1, Medium::Water).unwrap();
+    motions
+        .set_medium(MotionLibrary::DEMO_CONFETTI, Medium::Water)
+        .unwrap();
     let plane = spectral_plane(9);
     let wind = TestWind {
         inner: GustEnvelope::new(GustConfig::default())
@@ -284,8 +289,11 @@ fn the_default_field_gives_the_pinned_output() {
         min: Vec3::new(-20.0, 5.0, -20.0),
         max: Vec3::new(20.0, 25.0, 20.0),
     };
-    let mut petals = EmitterConfig::new(area, 1e9, n, 0);
-    petals.mix = vec![(0, 3.0), (1, 1.0)];
+    let mut petals = EmitterConfig::new(area, 1e9, n, MotionLibrary::DEMO_PETAL);
+    petals.mix = vec![
+        (MotionLibrary::DEMO_PETAL, 3.0),
+        (MotionLibrary::DEMO_CONFETTI, 1.0),
+    ];
     let mut config = FieldConfig::new(1, vec![petals]);
     config.orientation_noise.reference_speed = wind.gust_rms() as f32;
     let mut field = PetalField::new(config, MotionLibrary::demo(32, 1))

@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use super::config::FieldConfig;
 use super::emitter::{EmitterArea, EmitterState};
 use super::error::RuntimeError;
+use super::ids::PetalKindId;
 use super::instance::Instance;
 use super::kernel::contact::ContactRules;
 use super::kernel::lanes::LANES;
@@ -16,7 +17,7 @@ use super::kernel::life::Life;
 use super::kernel::state::{Cursor, Petals, Placement, WindHold, HIDDEN};
 use super::kernel::world::Surroundings;
 use super::kernel::{Chunk, Kernel, SubStep, BATCH};
-use super::motion_library::{MotionLibrary, PetalKindId};
+use super::motion_library::MotionLibrary;
 use super::rng::SpawnRng;
 use crate::wind::{FluidWind, Medium, StillAir, WindSource};
 use crate::world::FlatGround;
@@ -98,7 +99,7 @@ pub const SPAWN_PROBE: u32 = 64;
 ///
 /// let motions = MotionLibrary::demo(8, 1); // analytic "petal" (kind 0) and "confetti" (1)
 /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
-/// let emitter = EmitterConfig::new(area, 200.0, 1000, 0);
+/// let emitter = EmitterConfig::new(area, 200.0, 1000, MotionLibrary::DEMO_PETAL);
 /// let mut field = PetalField::new(FieldConfig::new(42, vec![emitter]), motions)?
 ///     .with_wind(UniformWind { velocity: Vec3::new(1.5, 0.0, 0.0) });
 /// for _ in 0..120 {
@@ -433,7 +434,7 @@ impl PetalField {
         let release = area.sample(&mut rng, self.world.floor);
         let drawn = emitter.pick_kind(rng.unit());
         let kind_id = kind.unwrap_or(drawn);
-        let kind = &self.library.kinds()[kind_id];
+        let kind = &self.library.kinds()[kind_id.index()];
         let pick = ((rng.unit() * kind.clip_count as f32) as u32).min(kind.clip_count - 1);
         let clip_index = kind.first_clip + pick;
         let size = 1.0 + emitter.size_jitter * (2.0 * rng.unit() - 1.0);
@@ -480,7 +481,7 @@ impl PetalField {
         self.petals.set_hold(i, &WindHold::STALE);
         self.phases[i] = Life::Falling;
         self.born[i] = now;
-        self.slot_kinds[i] = kind_id as u32;
+        self.slot_kinds[i] = kind_id.index() as u32;
         if velocity != Vec3::ZERO {
             self.push_kick(Kick::new(slot, count.wrapping_add(1), velocity, descent));
         }
@@ -640,7 +641,10 @@ mod tests {
             center: Vec3::new(0.0, HEIGHT, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(0, vec![EmitterConfig::new(area, 1.0, 10, 0)]);
+        let config = FieldConfig::new(
+            0,
+            vec![EmitterConfig::new(area, 1.0, 10, MotionLibrary::DEMO_PETAL)],
+        );
         let err = PetalField::new(config, MotionLibrary::new(60.0).unwrap()).unwrap_err();
         assert_eq!(err, RuntimeError::EmptyLibrary);
         assert_eq!(err.to_string(), "the motion library has no petal kinds");
@@ -671,7 +675,7 @@ mod tests {
             center: Vec3::new(0.0, HEIGHT, 0.0),
             radius: 2.0,
         };
-        let emitter = EmitterConfig::new(area, rate, BUDGET, 0);
+        let emitter = EmitterConfig::new(area, rate, BUDGET, MotionLibrary::DEMO_PETAL);
         PetalField::new(
             FieldConfig::new(seed, vec![emitter]),
             MotionLibrary::demo(16, 5),

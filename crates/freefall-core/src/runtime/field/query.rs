@@ -8,8 +8,8 @@ use glam::Vec3;
 use super::PetalField;
 use crate::runtime::emitter::EmitterSettings;
 use crate::runtime::error::RuntimeError;
+use crate::runtime::ids::PetalKindId;
 use crate::runtime::kernel::life::Life;
-use crate::runtime::motion_library::PetalKindId;
 use crate::runtime::rng::seed_key;
 use crate::InvalidParameter;
 
@@ -72,7 +72,7 @@ impl PetalField {
         Ok(Some(Petal {
             phase,
             emitter: self.emitter_of(slot)?,
-            kind: self.slot_kinds[slot] as PetalKindId,
+            kind: PetalKindId::new(self.slot_kinds[slot] as usize),
             age: self.clock.time() - self.born[slot],
             position: Vec3::from_array(self.instances[slot].position),
         }))
