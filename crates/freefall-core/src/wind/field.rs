@@ -326,7 +326,7 @@ impl WindField {
     }
 
     /// The wind at world position `p` (metres, y up) and time `t` (seconds), evaluated in
-    /// f64: the reference the per-frame f32 sampler ([`WindSource::sample`], which the
+    /// f64: the reference the per-frame f32 sampler ([`super::WindSource::sample`], which the
     /// runtime calls for a batch of petals) is tested against. These are the field's two
     /// samplers, one per precision.
     ///
