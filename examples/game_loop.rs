@@ -12,7 +12,7 @@
 
 use freefall::core::glam::Vec3;
 use freefall::core::runtime::{
-    Burst, EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField, Removal,
+    Burst, EmitterArea, EmitterConfig, EmitterId, FieldConfig, MotionLibrary, PetalField, Removal,
     SynthesizedFalls,
 };
 use freefall::core::synthesis::{Preset, Synthesizer};
@@ -99,7 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     let burst = Burst::in_area(area, 500)
                         .with_velocity(Vec3::new(1.5, 2.0, 0.0))
                         .with_kind(petal);
-                    let released = field.burst(0, &burst)?;
+                    let released = field.burst(EmitterId::new(0), &burst)?;
                     println!("t = {now:.2} s: shake, {released} petals released");
                 }
                 Key::Catch => match field.nearest_airborne(hands, reach)? {

@@ -16,7 +16,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use freefall::core::glam::Vec3;
 use freefall::core::glam::{Quat, Vec2};
 use freefall::core::runtime::{
-    Burst, EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField, Removal,
+    Burst, EmitterArea, EmitterConfig, EmitterId, FieldConfig, MotionLibrary, PetalField, Removal,
+    SlotId,
 };
 use freefall::core::wind::SineGusts;
 use freefall::core::world::{Collider, Heightfield};
@@ -127,13 +128,17 @@ fn game_frame(field: &mut PetalField, frame: usize) {
     if frame % 50 == 0 {
         let at = Vec3::new(0.0, 3.0, 0.0);
         let burst = Burst::at_point(at, 300).with_velocity(Vec3::new(3.0, 2.0, 0.0));
-        field.burst((frame / 50) % 2, &burst).unwrap();
+        field
+            .burst(EmitterId::new((frame / 50) % 2), &burst)
+            .unwrap();
     }
     let hands = Vec3::new(0.0, 2.0, 0.0);
     if let Some((slot, _)) = field.nearest_airborne(hands, 1.0).unwrap() {
         field.kill(slot, Removal::Immediate).unwrap();
     }
-    field.kill(frame * 7 % 30_000, Removal::Fade).unwrap();
+    field
+        .kill(SlotId::new(frame * 7 % 30_000), Removal::Fade)
+        .unwrap();
     if let Some(&(handle, Collider::Sphere { radius, .. })) = field.colliders().get(1) {
         let center = Vec3::new(1.5 * (frame as f32 * 0.01).cos(), 0.9, 0.5);
         field

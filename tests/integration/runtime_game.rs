@@ -4,8 +4,8 @@
 use freefall::core::bytemuck;
 use freefall::core::glam::Vec3;
 use freefall::core::runtime::{
-    Burst, EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, Phase,
-    Removal, RuntimeError, TimeStepping,
+    Burst, EmitterArea, EmitterConfig, EmitterId, FieldConfig, Instance, MotionLibrary, PetalField,
+    Phase, Removal, RuntimeError, SlotId, TimeStepping,
 };
 use freefall::core::wind::{SineGusts, StillAir, UniformWind, WindSample, WindSource};
 
@@ -166,18 +166,30 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
     cfg.emitters[1].spawn_rate = 0.0;
     let mut f = field(cfg);
     let tree = Vec3::new(10.0, 3.0, -4.0);
-    assert_eq!(f.burst(0, &Burst::at_point(tree, 500)).unwrap(), 500);
+    assert_eq!(
+        f.burst(EmitterId::new(0), &Burst::at_point(tree, 500))
+            .unwrap(),
+        500
+    );
     assert_eq!(f.alive(), 500);
     assert_eq!(f.airborne(), 500);
     // Every burst petal is in emitter 0's slots and appears at the point.
-    let slots = f.emitter_slots(0).unwrap();
+    let slots = f.emitter_slots(EmitterId::new(0)).unwrap();
     for (slot, position) in f.airborne_petals() {
-        assert!(slots.contains(&slot));
+        assert!(slots.contains(&slot.index()));
         assert_eq!(position, tree);
     }
     // The budget caps what is released, and says so.
-    assert_eq!(f.burst(0, &Burst::at_point(tree, 2000)).unwrap(), 1500);
-    assert_eq!(f.burst(0, &Burst::at_point(tree, 1)).unwrap(), 0);
+    assert_eq!(
+        f.burst(EmitterId::new(0), &Burst::at_point(tree, 2000))
+            .unwrap(),
+        1500
+    );
+    assert_eq!(
+        f.burst(EmitterId::new(0), &Burst::at_point(tree, 1))
+            .unwrap(),
+        0
+    );
     assert_eq!(f.alive(), 2000);
     // Emitter 1 is unaffected; a kind override holds for every petal of a burst.
     let area = EmitterArea::Box {
@@ -185,10 +197,13 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
         max: Vec3::new(1.0, 2.0, 1.0),
     };
     let confetti = Burst::in_area(area, 300).with_kind(MotionLibrary::DEMO_CONFETTI);
-    assert_eq!(f.burst(1, &confetti).unwrap(), 300);
-    for slot in f.emitter_slots(1).unwrap() {
-        if let Some(p) = f.petal(slot).unwrap() {
-            assert_eq!((p.kind, p.emitter), (MotionLibrary::DEMO_CONFETTI, 1));
+    assert_eq!(f.burst(EmitterId::new(1), &confetti).unwrap(), 300);
+    for slot in f.emitter_slots(EmitterId::new(1)).unwrap() {
+        if let Some(p) = f.petal(SlotId::new(slot)).unwrap() {
+            assert_eq!(
+                (p.kind, p.emitter),
+                (MotionLibrary::DEMO_CONFETTI, EmitterId::new(1))
+            );
             assert!((0.0..=1.0).contains(&p.position.x) && (1.0..=2.0).contains(&p.position.y));
         }
     }
@@ -196,24 +211,24 @@ fn bursts_release_exactly_the_count_asked_for_budget_permitting() {
     let before = bits(&f);
     let below = Burst::at_point(Vec3::new(0.0, -1.0, 0.0), 5);
     assert!(matches!(
-        f.burst(1, &below),
+        f.burst(EmitterId::new(1), &below),
         Err(RuntimeError::EmitterBelowGround { .. })
     ));
     let nan = Burst::at_point(tree, 5).with_velocity(Vec3::NAN);
     assert!(matches!(
-        f.burst(1, &nan),
+        f.burst(EmitterId::new(1), &nan),
         Err(RuntimeError::InvalidParameter(_))
     ));
     let foreign = crate::fixtures::kind_unknown_to_the_demo();
     let unknown = Burst::at_point(tree, 5).with_kind(foreign);
     assert_eq!(
-        f.burst(1, &unknown),
+        f.burst(EmitterId::new(1), &unknown),
         Err(RuntimeError::UnknownKind(foreign))
     );
-    assert!(matches!(
-        f.burst(7, &Burst::at_point(tree, 5)),
-        Err(RuntimeError::UnknownEmitter(7))
-    ));
+    assert_eq!(
+        f.burst(EmitterId::new(7), &Burst::at_point(tree, 5)),
+        Err(RuntimeError::UnknownEmitter(EmitterId::new(7)))
+    );
     assert_eq!(before, bits(&f));
 }
 
@@ -243,9 +258,14 @@ fn a_thrown_burst_travels_velocity_times_the_relaxation_time_further() {
     let (mut still, mut thrown) = (make(), make());
     let v = Vec3::new(4.0, 0.0, 3.0); // 5 m/s sideways
     let point = Vec3::new(0.0, 50.0, 0.0);
-    still.burst(0, &Burst::at_point(point, 200)).unwrap();
+    still
+        .burst(EmitterId::new(0), &Burst::at_point(point, 200))
+        .unwrap();
     thrown
-        .burst(0, &Burst::at_point(point, 200).with_velocity(v))
+        .burst(
+            EmitterId::new(0),
+            &Burst::at_point(point, 200).with_velocity(v),
+        )
         .unwrap();
     let t = 2.0;
     for _ in 0..120 {
@@ -279,15 +299,18 @@ fn kill_removes_one_petal_at_once_or_after_its_fade() {
     cfg.emitters[1].spawn_rate = 0.0;
     cfg.fade_duration = 0.5;
     let mut f = field(cfg);
-    f.burst(0, &Burst::at_point(Vec3::new(0.0, 5.0, 0.0), 10))
-        .unwrap();
+    f.burst(
+        EmitterId::new(0),
+        &Burst::at_point(Vec3::new(0.0, 5.0, 0.0), 10),
+    )
+    .unwrap();
     f.step(H).unwrap();
-    let live: Vec<usize> = f.airborne_petals().map(|(s, _)| s).collect();
+    let live: Vec<SlotId> = f.airborne_petals().map(|(s, _)| s).collect();
     assert_eq!(live.len(), 10);
 
     assert!(f.kill(live[0], Removal::Immediate).unwrap());
     assert_eq!(f.phase(live[0]).unwrap(), Phase::Free);
-    assert_eq!(f.instances()[live[0]].scale, 0.0);
+    assert_eq!(f.instances()[live[0].index()].scale, 0.0);
     assert_eq!(f.alive(), 9);
     assert!(
         !f.kill(live[0], Removal::Immediate).unwrap(),
@@ -296,13 +319,13 @@ fn kill_removes_one_petal_at_once_or_after_its_fade() {
 
     assert!(f.kill(live[1], Removal::Fade).unwrap());
     assert_eq!(f.phase(live[1]).unwrap(), Phase::Fading);
-    let frozen = f.instances()[live[1]].position;
+    let frozen = f.instances()[live[1].index()].position;
     let mut alpha = 1.0;
     let mut steps = 0;
     while f.phase(live[1]).unwrap() == Phase::Fading {
         f.step(H).unwrap();
         steps += 1;
-        let inst = f.instances()[live[1]];
+        let inst = f.instances()[live[1].index()];
         if f.phase(live[1]).unwrap() == Phase::Fading {
             assert!(inst.tint[3] < alpha, "alpha must fall while fading");
             assert_eq!(inst.position, frozen, "a fading petal stays where it is");
@@ -313,26 +336,30 @@ fn kill_removes_one_petal_at_once_or_after_its_fade() {
     // 0.5 s of fade = 30 sub-steps (give or take the f32 sum of the timer).
     assert!((29..=31).contains(&steps), "faded in {steps} sub-steps");
     assert_eq!(f.phase(live[1]).unwrap(), Phase::Free);
-    assert_eq!(f.instances()[live[1]].scale, 0.0);
+    assert_eq!(f.instances()[live[1].index()].scale, 0.0);
     assert_eq!(f.alive(), 8);
-    assert!(matches!(
-        f.kill(3000, Removal::Fade),
+    assert_eq!(
+        f.kill(SlotId::new(3000), Removal::Fade),
         Err(RuntimeError::UnknownSlot {
-            slot: 3000,
+            slot: SlotId::new(3000),
             capacity: 3000
         })
-    ));
+    );
     // The freed slots are reused.
-    assert_eq!(f.burst(0, &Burst::at_point(Vec3::ONE, 1992)).unwrap(), 1992);
+    assert_eq!(
+        f.burst(EmitterId::new(0), &Burst::at_point(Vec3::ONE, 1992))
+            .unwrap(),
+        1992
+    );
 }
 
 #[test]
 fn slot_queries_report_phase_emitter_kind_and_age() {
     let mut f = field(config(8));
-    assert_eq!(f.emitter_slots(0).unwrap(), 0..2000);
-    assert_eq!(f.emitter_slots(1).unwrap(), 2000..3000);
-    assert_eq!(f.emitter_of(1999).unwrap(), 0);
-    assert_eq!(f.emitter_of(2000).unwrap(), 1);
+    assert_eq!(f.emitter_slots(EmitterId::new(0)).unwrap(), 0..2000);
+    assert_eq!(f.emitter_slots(EmitterId::new(1)).unwrap(), 2000..3000);
+    assert_eq!(f.emitter_of(SlotId::new(1999)).unwrap(), EmitterId::new(0));
+    assert_eq!(f.emitter_of(SlotId::new(2000)).unwrap(), EmitterId::new(1));
     assert_eq!(f.slot_kinds().len(), f.capacity());
     let demo = f.motions().kinds();
     assert!((demo[0].aspect() - 2.0 / 3.0).abs() < 1e-6);
@@ -342,13 +369,13 @@ fn slot_queries_report_phase_emitter_kind_and_age() {
     for _ in 0..240 {
         f.step(H).unwrap();
         for slot in (0..f.capacity()).step_by(7) {
-            let phase = f.phase(slot).unwrap();
+            let phase = f.phase(SlotId::new(slot)).unwrap();
             seen[phase as usize] += 1;
-            match f.petal(slot).unwrap() {
+            match f.petal(SlotId::new(slot)).unwrap() {
                 None => assert_eq!(phase, Phase::Free),
                 Some(p) => {
                     assert_eq!(p.phase, phase);
-                    assert_eq!(p.emitter, usize::from(slot >= 2000));
+                    assert_eq!(p.emitter, EmitterId::new(usize::from(slot >= 2000)));
                     assert_eq!(p.kind.index(), f.slot_kinds()[slot] as usize);
                     assert!(p.age >= 0.0 && p.age <= f.time());
                     assert_eq!(p.position, Vec3::from_array(f.instances()[slot].position));
@@ -356,7 +383,7 @@ fn slot_queries_report_phase_emitter_kind_and_age() {
                         assert_eq!(p.position.y, 0.0);
                     }
                     // Emitter 0 releases only petals (kind 0).
-                    if p.emitter == 0 {
+                    if p.emitter == EmitterId::new(0) {
                         assert_eq!(p.kind, MotionLibrary::DEMO_PETAL);
                     }
                 }
@@ -366,9 +393,9 @@ fn slot_queries_report_phase_emitter_kind_and_age() {
     assert!(seen.iter().all(|&n| n > 0), "every phase seen: {seen:?}");
     // The 1 : 3 petal/confetti mix of emitter 1.
     let live: Vec<usize> = f
-        .emitter_slots(1)
+        .emitter_slots(EmitterId::new(1))
         .unwrap()
-        .filter(|&s| f.phase(s).unwrap() != Phase::Free)
+        .filter(|&s| f.phase(SlotId::new(s)).unwrap() != Phase::Free)
         .map(|s| f.slot_kinds()[s] as usize)
         .collect();
     let confetti = live.iter().filter(|&&p| p == 1).count() as f64 / live.len() as f64;
@@ -381,18 +408,25 @@ fn slot_queries_report_phase_emitter_kind_and_age() {
     for _ in 0..10 {
         g.step(H).unwrap();
     }
-    assert_eq!(g.phase(0).unwrap(), Phase::Free);
-    g.burst(0, &Burst::at_point(Vec3::new(0.0, 9.0, 0.0), 1))
-        .unwrap();
+    assert_eq!(g.phase(SlotId::new(0)).unwrap(), Phase::Free);
+    g.burst(
+        EmitterId::new(0),
+        &Burst::at_point(Vec3::new(0.0, 9.0, 0.0), 1),
+    )
+    .unwrap();
     let released = g.time();
     for _ in 0..30 {
         g.step(H).unwrap();
     }
-    let age = g.petal(0).unwrap().expect("burst petal in slot 0").age;
+    let age = g
+        .petal(SlotId::new(0))
+        .unwrap()
+        .expect("burst petal in slot 0")
+        .age;
     assert_eq!(age, g.time() - released);
     assert!((age - 0.5).abs() < 1e-5, "age {age}");
     assert!(matches!(
-        g.phase(3000),
+        g.phase(SlotId::new(3000)),
         Err(RuntimeError::UnknownSlot { .. })
     ));
 }
@@ -403,7 +437,7 @@ fn nearest_airborne_petal_matches_a_brute_force_search() {
     for _ in 0..90 {
         f.step(H).unwrap();
     }
-    let airborne: Vec<(usize, Vec3)> = f.airborne_petals().collect();
+    let airborne: Vec<(SlotId, Vec3)> = f.airborne_petals().collect();
     assert_eq!(airborne.len(), f.airborne());
     for (k, probe) in [
         Vec3::new(0.0, 3.0, 0.0),
@@ -427,7 +461,10 @@ fn nearest_airborne_petal_matches_a_brute_force_search() {
             );
             if let Some((slot, position)) = got {
                 assert_eq!(f.phase(slot).unwrap(), Phase::Falling);
-                assert_eq!(position, Vec3::from_array(f.instances()[slot].position));
+                assert_eq!(
+                    position,
+                    Vec3::from_array(f.instances()[slot.index()].position)
+                );
             }
         }
     }
@@ -452,13 +489,13 @@ fn reconfiguring_keeps_live_petals() {
         min: Vec3::new(100.0, 3.0, 100.0),
         max: Vec3::new(101.0, 4.0, 101.0),
     };
-    f.set_area(0, far).unwrap();
+    f.set_area(EmitterId::new(0), far).unwrap();
     assert_eq!(before, bits(&f), "moving an area moves no petal");
-    let old: Vec<usize> = f.airborne_petals().map(|(s, _)| s).collect();
+    let old: Vec<SlotId> = f.airborne_petals().map(|(s, _)| s).collect();
     let time = f.time();
     f.step(H).unwrap();
     let fresh: Vec<Vec3> = (0..2000)
-        .filter_map(|s| f.petal(s).unwrap())
+        .filter_map(|s| f.petal(SlotId::new(s)).unwrap())
         .filter(|p| p.age < f.time() - time + 1e-9)
         .map(|p| p.position)
         .collect();
@@ -476,14 +513,14 @@ fn reconfiguring_keeps_live_petals() {
 
     // A soft cap holds steady spawning under it (a fresh field: nothing alive yet).
     let live1 = |f: &PetalField| {
-        f.emitter_slots(1)
+        f.emitter_slots(EmitterId::new(1))
             .unwrap()
-            .filter(|&s| f.phase(s).unwrap() != Phase::Free)
+            .filter(|&s| f.phase(SlotId::new(s)).unwrap() != Phase::Free)
             .count()
     };
     let mut g = field(config(10));
-    g.set_soft_cap(1, Some(150)).unwrap();
-    g.set_spawn_rate(1, 5000.0).unwrap();
+    g.set_soft_cap(EmitterId::new(1), Some(150)).unwrap();
+    g.set_spawn_rate(EmitterId::new(1), 5000.0).unwrap();
     for _ in 0..200 {
         g.step(H).unwrap();
         assert!(live1(&g) <= 150, "{} alive over the soft cap", live1(&g));
@@ -491,15 +528,19 @@ fn reconfiguring_keeps_live_petals() {
     assert!(live1(&g) >= 140, "the cap is reached: {}", live1(&g));
     // A burst may go past it; lifting it lets steady spawning fill the budget.
     let at = Vec3::new(5.0, 4.0, 0.0);
-    assert_eq!(g.burst(1, &Burst::at_point(at, 100)).unwrap(), 100);
+    assert_eq!(
+        g.burst(EmitterId::new(1), &Burst::at_point(at, 100))
+            .unwrap(),
+        100
+    );
     assert!(live1(&g) > 150);
-    g.set_soft_cap(1, None).unwrap();
+    g.set_soft_cap(EmitterId::new(1), None).unwrap();
     for _ in 0..30 {
         g.step(H).unwrap();
     }
     assert!(live1(&g) > 900, "uncapped: {}", live1(&g));
     assert!(matches!(
-        g.set_soft_cap(1, Some(1001)),
+        g.set_soft_cap(EmitterId::new(1), Some(1001)),
         Err(RuntimeError::InvalidSoftCap { .. })
     ));
 
@@ -507,16 +548,16 @@ fn reconfiguring_keeps_live_petals() {
     let instances = f.instances().to_vec();
     let kinds = f.slot_kinds().to_vec();
     let time = f.time();
-    f.grow_budget(0, 2500).unwrap();
+    f.grow_budget(EmitterId::new(0), 2500).unwrap();
     assert_eq!(f.capacity(), 3500);
-    assert_eq!(f.emitter_slots(1).unwrap(), 2500..3500);
+    assert_eq!(f.emitter_slots(EmitterId::new(1)).unwrap(), 2500..3500);
     assert_eq!(f.time(), time);
     assert_eq!(&f.instances()[..2000], &instances[..2000]);
     assert_eq!(&f.instances()[2500..], &instances[2000..]);
     assert_eq!(&f.slot_kinds()[2500..], &kinds[2000..]);
     assert!(f.instances()[2000..2500].iter().all(|i| i.scale == 0.0));
     assert!(matches!(
-        f.grow_budget(0, 10),
+        f.grow_budget(EmitterId::new(0), 10),
         Err(RuntimeError::BudgetShrink { .. })
     ));
     let added = f
@@ -534,7 +575,7 @@ fn reconfiguring_keeps_live_petals() {
     assert!(f
         .emitter_slots(added)
         .unwrap()
-        .any(|s| f.phase(s).unwrap() != Phase::Free));
+        .any(|s| f.phase(SlotId::new(s)).unwrap() != Phase::Free));
     assert!(f
         .instances()
         .iter()
@@ -555,7 +596,7 @@ fn scripted(f: &mut PetalField, frames: std::ops::Range<usize>) {
         if frame % 37 == 0 {
             let at = Vec3::new((frame % 5) as f32, 4.0, 1.0);
             f.burst(
-                0,
+                EmitterId::new(0),
                 &Burst::at_point(at, 40).with_velocity(Vec3::new(2.0, 1.0, 0.0)),
             )
             .unwrap();

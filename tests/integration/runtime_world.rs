@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use freefall::core::glam::{Quat, Vec2, Vec3};
 use freefall::core::runtime::{
-    Burst, EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField, Phase, RuntimeError,
+    Burst, EmitterArea, EmitterConfig, EmitterId, FieldConfig, MotionLibrary, PetalField, Phase,
+    RuntimeError, SlotId,
 };
 use freefall::core::wind::{
     LocalSource, LocalWind, Medium, RadialBlast, SineGusts, StillAir, UniformWind,
@@ -43,7 +44,7 @@ fn tilt_from(rotation: [f32; 4], normal: Vec3) -> f32 {
 fn check_resting_on(field: &PetalField, ground: &dyn Ground) -> usize {
     let mut checked = 0;
     for slot in 0..field.capacity() {
-        if field.phase(slot).unwrap() != Phase::Resting {
+        if field.phase(SlotId::new(slot)).unwrap() != Phase::Resting {
             continue;
         }
         let i = field.instances()[slot];
@@ -110,7 +111,10 @@ fn emitters_below_the_ground_are_refused() {
     // The hills reach 0.6 m: a disk at 0.5 m cuts them.
     let err = field.with_ground(hills()).unwrap_err();
     assert!(
-        matches!(err, RuntimeError::EmitterBelowGround { emitter: 0, .. }),
+        matches!(
+            err,
+            RuntimeError::EmitterBelowGround { emitter, .. } if emitter == EmitterId::new(0)
+        ),
         "{err}"
     );
     // Below a flat ground too, and the field keeps its ground after a refusal.
@@ -130,19 +134,22 @@ fn emitters_below_the_ground_are_refused() {
     assert!(field.set_ground(FlatGround::new(2.5).unwrap()).is_err());
     assert_eq!(field.ground().flat_height(), Some(-1.0));
     // Below y = 0 is fine over a ground at −1 m, below it is not: areas, bursts, emitters.
-    field.set_area(0, disk(-0.5, 1.0)).unwrap();
+    field.set_area(EmitterId::new(0), disk(-0.5, 1.0)).unwrap();
     assert!(matches!(
-        field.set_area(0, disk(-1.5, 1.0)),
+        field.set_area(EmitterId::new(0), disk(-1.5, 1.0)),
         Err(RuntimeError::EmitterBelowGround { .. })
     ));
     assert!(matches!(
-        field.burst(0, &Burst::at_point(Vec3::new(0.0, -2.0, 0.0), 3)),
+        field.burst(
+            EmitterId::new(0),
+            &Burst::at_point(Vec3::new(0.0, -2.0, 0.0), 3)
+        ),
         Err(RuntimeError::EmitterBelowGround { .. })
     ));
     let low = EmitterConfig::new(disk(-3.0, 1.0), 1.0, 4, MotionLibrary::DEMO_PETAL);
     assert!(matches!(
         field.add_emitter(low),
-        Err(RuntimeError::EmitterBelowGround { emitter: 1, .. })
+        Err(RuntimeError::EmitterBelowGround { emitter, .. }) if emitter == EmitterId::new(1)
     ));
     assert_eq!(field.emitter_count(), 1);
 }
@@ -236,7 +243,7 @@ fn no_petal_is_ever_inside_a_collider_and_tops_hold_them() {
             for (_, c) in field.colliders() {
                 max_inside = max_inside.max(-c.signed_distance(p));
             }
-            if frame % 60 == 0 && field.phase(slot).unwrap() == Phase::Resting {
+            if frame % 60 == 0 && field.phase(SlotId::new(slot)).unwrap() == Phase::Resting {
                 let up = Quat::from_array(i.rotation) * Vec3::Y;
                 if (p.y - table_top).abs() < 1e-3 && (p.x + 1.5).abs() < 0.8 {
                     assert!(up.angle_between(Vec3::Y) < 1e-3);
@@ -354,13 +361,13 @@ fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
         .unwrap()
         .with_wind(LocalWind::new(StillAir).with(blast.clone()));
     field
-        .burst(0, &Burst::in_area(disk(1.0, 3.0), 3000))
+        .burst(EmitterId::new(0), &Burst::in_area(disk(1.0, 3.0), 3000))
         .unwrap();
     for _ in 0..180 {
         field.step(1.0 / 60.0).unwrap();
     }
     let resting: HashMap<usize, Vec3> = (0..field.capacity())
-        .filter(|&s| field.phase(s).unwrap() == Phase::Resting)
+        .filter(|&s| field.phase(SlotId::new(s)).unwrap() == Phase::Resting)
         .map(|s| (s, Vec3::from_array(field.instances()[s].position)))
         .collect();
     assert!(resting.len() > 2500, "{} resting", resting.len());
@@ -368,7 +375,7 @@ fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
     field.step(1.0 / 60.0).unwrap();
     assert!(resting
         .keys()
-        .all(|&s| field.phase(s).unwrap() == Phase::Resting));
+        .all(|&s| field.phase(SlotId::new(s)).unwrap() == Phase::Resting));
     // The blast: lifted exactly where its speed exceeds the threshold (margins of ±5 %
     // leave out the petals the f32 sums could put either side).
     blast.trigger(field.time()).unwrap();
@@ -377,7 +384,7 @@ fn a_strong_wind_picks_resting_petals_up_and_a_weaker_one_does_not() {
     let (mut lifted, mut stayed) = (0, 0);
     for (&slot, &p) in &resting {
         let speed = blast.velocity_at(p, t).length();
-        let up = field.phase(slot).unwrap() == Phase::Falling;
+        let up = field.phase(SlotId::new(slot)).unwrap() == Phase::Falling;
         if speed > 1.05 * threshold {
             assert!(up, "slot {slot} at {speed} m/s stayed");
             lifted += 1;
@@ -422,7 +429,7 @@ fn a_water_kind_is_carried_by_the_current_not_by_the_air() {
             .with_current(UniformWind { velocity: current });
         for e in 0..2 {
             field
-                .burst(e, &Burst::in_area(disk(8.0, 1.0), 500))
+                .burst(EmitterId::new(e), &Burst::in_area(disk(8.0, 1.0), 500))
                 .unwrap();
         }
         for _ in 0..60 {
@@ -488,7 +495,7 @@ fn resting_petals_lie_wholly_above_the_hills_and_the_table_top() {
     }
     let (mut on_hills, mut on_table, mut lowest) = (0, 0, f32::MAX);
     for slot in 0..field.capacity() {
-        if field.phase(slot).unwrap() != Phase::Resting {
+        if field.phase(SlotId::new(slot)).unwrap() != Phase::Resting {
             continue;
         }
         let pose = field.instances()[slot].to_transform();
@@ -553,7 +560,7 @@ fn no_speed_carries_a_petal_through_a_thin_slab() {
             .with_wind(StillAir);
         field.add_collider(slab).unwrap();
         let thrown = Burst::in_area(disk(1.6, 0.4), 500).with_velocity(Vec3::new(0.0, -speed, 0.0));
-        assert_eq!(field.burst(0, &thrown).unwrap(), 500);
+        assert_eq!(field.burst(EmitterId::new(0), &thrown).unwrap(), 500);
         let mut below = 0;
         for _ in 0..120 {
             field.step(1.0 / 60.0).unwrap();
@@ -567,7 +574,7 @@ fn no_speed_carries_a_petal_through_a_thin_slab() {
             }
         }
         let resting = (0..field.capacity())
-            .filter(|&s| field.phase(s).unwrap() == Phase::Resting)
+            .filter(|&s| field.phase(SlotId::new(s)).unwrap() == Phase::Resting)
             .count();
         assert_eq!(below, 0, "{below} of 500 under the slab at {speed} m/s");
         assert!(
@@ -610,7 +617,9 @@ fn a_gust_lifts_petals_in_a_dip_as_on_a_rise() {
         min: Vec3::new(-3.5, 1.2, -2.5),
         max: Vec3::new(3.5, 1.6, 2.5),
     };
-    field.burst(0, &Burst::in_area(area, 2000)).unwrap();
+    field
+        .burst(EmitterId::new(0), &Burst::in_area(area, 2000))
+        .unwrap();
     for _ in 0..240 {
         field.step(1.0 / 60.0).unwrap();
     }
@@ -624,7 +633,7 @@ fn a_gust_lifts_petals_in_a_dip_as_on_a_rise() {
         }
     };
     let resting: Vec<(usize, usize)> = (0..field.capacity())
-        .filter(|&s| field.phase(s).unwrap() == Phase::Resting)
+        .filter(|&s| field.phase(SlotId::new(s)).unwrap() == Phase::Resting)
         .filter_map(|s| side(field.instances()[s].position[0]).map(|k| (s, k)))
         .collect();
     // A 7 m/s wind at 10 m over short grass (z0 = 2 mm): about 2 m/s a petal length (3 cm)
@@ -645,7 +654,7 @@ fn a_gust_lifts_petals_in_a_dip_as_on_a_rise() {
     let mut counts = [[0usize; 2]; 2]; // [side][resting before, lifted]
     for &(slot, k) in &resting {
         counts[k][0] += 1;
-        counts[k][1] += usize::from(field.phase(slot).unwrap() != Phase::Resting);
+        counts[k][1] += usize::from(field.phase(SlotId::new(slot)).unwrap() != Phase::Resting);
     }
     let share = |k: usize| counts[k][1] as f64 / counts[k][0] as f64;
     assert!(

@@ -3,7 +3,7 @@
 use freefall_core::glam::{Quat, Vec3};
 use freefall_core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MeshOutline, MotionLibrary, PetalField,
-    SynthesizedFalls,
+    SlotId, SynthesizedFalls,
 };
 use freefall_core::synthesis::{Preset, Release, Synthesizer, TrajectorySample};
 use freefall_core::wind::SineGusts;
@@ -455,7 +455,7 @@ impl Bake {
             frames.push(field.instances().to_vec());
             let now = field.time();
             for slot in 0..field.capacity() {
-                match field.petal(slot)? {
+                match field.petal(SlotId::new(slot))? {
                     None => {
                         births[slot] = None;
                         life[slot] = 0;

@@ -81,8 +81,9 @@ impl GpuTables {
             })
             .collect();
         let mut mix = Vec::new();
-        let emitters = (0..field.emitter_count())
-            .filter_map(|i| field.emitter_settings(i).ok())
+        let emitters = field
+            .emitter_ids()
+            .filter_map(|id| field.emitter_settings(id).ok())
             .map(|e| {
                 let mix_first = mix.len() as u32;
                 mix.extend(e.kind_mix.iter().map(|&(cumulative, kind)| GpuMixEntry {
@@ -147,7 +148,9 @@ impl GpuTables {
 mod tests {
     use super::*;
     use freefall_core::glam::Vec3;
-    use freefall_core::runtime::{EmitterConfig, FieldConfig, MotionLibrary, TimeStepping};
+    use freefall_core::runtime::{
+        EmitterConfig, EmitterId, FieldConfig, MotionLibrary, TimeStepping,
+    };
 
     fn field(stepping: TimeStepping) -> PetalField {
         let area = EmitterArea::Box {
@@ -194,7 +197,7 @@ mod tests {
         let key = f.spawn_seed_key();
         assert_eq!(t.field.seed_key, [key as u32, (key >> 32) as u32]);
         // Changes made after creation are what the tables show.
-        f.set_spawn_rate(0, 7.5).unwrap();
+        f.set_spawn_rate(EmitterId::new(0), 7.5).unwrap();
         assert_eq!(GpuTables::new(&f).emitters[0].spawn_rate, 7.5);
     }
 

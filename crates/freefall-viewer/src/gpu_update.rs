@@ -43,7 +43,7 @@
 //! behind the GPU's back.
 
 use crate::scene_renderer::create_buffer;
-use freefall_core::runtime::{Instance, PetalField, Phase, RuntimeError, SubStepClock};
+use freefall_core::runtime::{EmitterId, Instance, PetalField, Phase, RuntimeError, SubStepClock};
 use freefall_gpu::{
     GpuEmitterRun, GpuStep, GpuTables, GpuWind, Unsupported, PETAL_STATE_BYTES, STEP_SLOT,
     STORAGE_BUFFERS, UPDATE_WGSL, WORKGROUP,
@@ -528,7 +528,7 @@ impl GpuUpdate {
     pub fn set_spawn_rate(
         &mut self,
         queue: &wgpu::Queue,
-        emitter: usize,
+        emitter: EmitterId,
         rate: f32,
     ) -> Result<(), GpuUpdateError> {
         self.field.set_spawn_rate(emitter, rate)?;

@@ -29,8 +29,8 @@ use crate::gpu_update::GpuUpdate;
 use crate::settings::{UpdatePath, ViewerSettings};
 use freefall_core::glam::Vec3;
 use freefall_core::runtime::{
-    EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, OrientationNoise, PetalField,
-    RuntimeError, SynthesizedFalls,
+    EmitterArea, EmitterConfig, EmitterId, FieldConfig, Instance, MotionLibrary, OrientationNoise,
+    PetalField, RuntimeError, SynthesizedFalls,
 };
 use freefall_core::synthesis::Synthesizer;
 use freefall_core::wind::{
@@ -454,16 +454,16 @@ impl Storm {
         if let Some(g) = &mut self.gpu {
             return g
                 .update
-                .set_spawn_rate(&g.queue, 0, rate as f32)
+                .set_spawn_rate(&g.queue, EmitterId::new(0), rate as f32)
                 .map_err(|e| match e {
                     crate::gpu_update::GpuUpdateError::Runtime(r) => r,
                     _ => RuntimeError::InvalidSpawnRate {
-                        emitter: 0,
+                        emitter: EmitterId::new(0),
                         rate: rate as f32,
                     },
                 });
         }
-        self.field.set_spawn_rate(0, rate as f32)
+        self.field.set_spawn_rate(EmitterId::new(0), rate as f32)
     }
 
     /// Field time now, seconds (including the prewarm).

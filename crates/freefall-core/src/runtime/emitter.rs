@@ -3,7 +3,7 @@
 use glam::{Vec2, Vec3};
 
 use super::error::RuntimeError;
-use super::ids::PetalKindId;
+use super::ids::{EmitterId, PetalKindId};
 use super::motion_library::MotionLibrary;
 use super::rng::SpawnRng;
 use crate::world::{within_extent, Ground, MAX_EXTENT};
@@ -28,7 +28,7 @@ pub enum EmitterArea {
 }
 
 impl EmitterArea {
-    pub(crate) fn validate(&self, emitter: usize) -> Result<(), RuntimeError> {
+    pub(crate) fn validate(&self, emitter: EmitterId) -> Result<(), RuntimeError> {
         let bad = |reason| Err(RuntimeError::InvalidArea { emitter, reason });
         match *self {
             EmitterArea::Box { min, max } => {
@@ -58,7 +58,7 @@ impl EmitterArea {
     /// [`Ground::max_height_over`] the area's footprint: a box's, a disk's bounding square).
     pub(crate) fn check_ground(
         &self,
-        emitter: usize,
+        emitter: EmitterId,
         ground: &dyn Ground,
     ) -> Result<(), RuntimeError> {
         let (lo, hi, y) = match *self {
@@ -199,7 +199,7 @@ pub(crate) struct EmitterState {
 impl EmitterState {
     pub(crate) fn new(
         config: &EmitterConfig,
-        emitter: usize,
+        emitter: EmitterId,
         start: u32,
         library: &MotionLibrary,
     ) -> Result<Self, RuntimeError> {
@@ -288,7 +288,7 @@ impl EmitterState {
 
 /// Checks a soft cap against the emitter's budget.
 pub(crate) fn check_soft_cap(
-    emitter: usize,
+    emitter: EmitterId,
     cap: Option<usize>,
     budget: usize,
 ) -> Result<(), RuntimeError> {
@@ -320,14 +320,14 @@ mod tests {
             (MotionLibrary::DEMO_PETAL, 3e38),
             (MotionLibrary::DEMO_CONFETTI, 3e38),
         ];
-        let state = EmitterState::new(&config, 0, 0, &library).unwrap();
+        let state = EmitterState::new(&config, EmitterId::new(0), 0, &library).unwrap();
         assert_eq!(state.pick_kind(0.25), MotionLibrary::DEMO_PETAL);
         assert_eq!(state.pick_kind(0.75), MotionLibrary::DEMO_CONFETTI);
         config.mix = vec![
             (MotionLibrary::DEMO_PETAL, 0.0),
             (MotionLibrary::DEMO_CONFETTI, 0.0),
         ];
-        let err = EmitterState::new(&config, 0, 0, &library).unwrap_err();
+        let err = EmitterState::new(&config, EmitterId::new(0), 0, &library).unwrap_err();
         assert!(err.to_string().contains("must not all be 0"), "{err}");
     }
 }

@@ -2,6 +2,7 @@
 
 use thiserror::Error;
 
+use super::ids::{EmitterId, SlotId};
 use crate::InvalidParameter;
 
 /// Everything that can go wrong when building or stepping a [`super::PetalField`] or a
@@ -19,7 +20,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: budget must be at least 1 petal")]
     EmptyBudget {
         /// Index of the emitter in the config.
-        emitter: usize,
+        emitter: EmitterId,
     },
     /// The budgets add up to more petals than [`super::MAX_TOTAL_BUDGET`] (each
     /// petal costs about 200 bytes of arrays, allocated up front).
@@ -29,7 +30,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: spawn rate must be finite and >= 0 petals/s, got {rate:?}")]
     InvalidSpawnRate {
         /// Index of the emitter in the config.
-        emitter: usize,
+        emitter: EmitterId,
         /// The rejected rate.
         rate: f32,
     },
@@ -37,7 +38,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: invalid area: {reason}")]
     InvalidArea {
         /// Index of the emitter in the config.
-        emitter: usize,
+        emitter: EmitterId,
         /// What is wrong with it.
         reason: &'static str,
     },
@@ -45,7 +46,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: invalid kind mix: {reason}")]
     InvalidMix {
         /// Index of the emitter in the config.
-        emitter: usize,
+        emitter: EmitterId,
         /// What is wrong with it.
         reason: &'static str,
     },
@@ -53,7 +54,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: size jitter must be in [0, 1), got {jitter:?}")]
     InvalidSizeJitter {
         /// Index of the emitter in the config.
-        emitter: usize,
+        emitter: EmitterId,
         /// The rejected jitter.
         jitter: f32,
     },
@@ -102,12 +103,12 @@ pub enum RuntimeError {
     Synthesis(#[from] crate::synthesis::SynthesisError),
     /// Emitter index out of range in a setter.
     #[error("no emitter {0}")]
-    UnknownEmitter(usize),
+    UnknownEmitter(EmitterId),
     /// Slot index out of range.
     #[error("no slot {slot}: the field has {capacity} slots")]
     UnknownSlot {
-        /// The rejected slot index.
-        slot: usize,
+        /// The rejected slot.
+        slot: SlotId,
         /// Number of slots of the field.
         capacity: usize,
     },
@@ -115,7 +116,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: budget can only grow, from {current} (asked for {requested})")]
     BudgetShrink {
         /// Index of the emitter.
-        emitter: usize,
+        emitter: EmitterId,
         /// Its budget now.
         current: usize,
         /// The rejected budget.
@@ -125,7 +126,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: soft cap must be in [1, {budget}], got {cap}")]
     InvalidSoftCap {
         /// Index of the emitter.
-        emitter: usize,
+        emitter: EmitterId,
         /// The rejected cap.
         cap: usize,
         /// The emitter's budget.
@@ -136,7 +137,7 @@ pub enum RuntimeError {
     #[error("emitter {emitter}: release area (top at y = {y:?} m) is not above the ground, which rises to {ground:?} m under it")]
     EmitterBelowGround {
         /// Index of the emitter.
-        emitter: usize,
+        emitter: EmitterId,
         /// Height of the area's top, metres.
         y: f32,
         /// Highest ground under the area, metres.

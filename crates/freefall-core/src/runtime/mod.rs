@@ -47,7 +47,7 @@ pub use field::clock::{SubStepClock, SubSteps};
 pub use field::control::Removal;
 pub use field::query::{Petal, Phase};
 pub use field::{PetalField, MAX_TOTAL_BUDGET, SPAWN_PROBE};
-pub use ids::PetalKindId;
+pub use ids::{EmitterId, PetalKindId, SlotId};
 pub use instance::{Instance, InstanceTransform};
 pub use kernel::world::ColliderHandle;
 pub use motion_library::{

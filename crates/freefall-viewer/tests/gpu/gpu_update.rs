@@ -3,7 +3,8 @@
 
 use freefall_core::glam::Vec3;
 use freefall_core::runtime::{
-    EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, Phase,
+    EmitterArea, EmitterConfig, EmitterId, FieldConfig, Instance, MotionLibrary, PetalField, Phase,
+    SlotId,
 };
 use freefall_core::wind::{
     FieldLayout, SineGusts, WindField, WindFieldConfig, WindSource, KOLMOGOROV_BETA,
@@ -158,7 +159,7 @@ fn compare(cpu: &PetalField, gpu: &GpuSnapshot) -> Tally {
         worst_rotation: 0.0,
     };
     for (slot, (ic, ig)) in cpu.instances().iter().zip(&gpu.instances).enumerate() {
-        let pc = cpu.phase(slot).unwrap();
+        let pc = cpu.phase(SlotId::new(slot)).unwrap();
         let pg = gpu.phases[slot];
         if pc != Phase::Free || pg != Phase::Free {
             t.live += 1;
@@ -332,6 +333,8 @@ fn what_the_gpu_update_cannot_run_is_refused_with_an_error() {
     let (ok, _) = field();
     let mut update = GpuUpdate::new(&gpu.device, ok).unwrap();
     assert!(update.step(&gpu.device, &gpu.queue, f32::NAN).is_err());
-    assert!(update.set_spawn_rate(&gpu.queue, 0, -1.0).is_err());
+    assert!(update
+        .set_spawn_rate(&gpu.queue, EmitterId::new(0), -1.0)
+        .is_err());
     assert_eq!(update.time(), 0.0);
 }

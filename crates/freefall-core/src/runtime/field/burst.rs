@@ -6,7 +6,7 @@ use glam::Vec3;
 use super::PetalField;
 use crate::runtime::emitter::EmitterArea;
 use crate::runtime::error::RuntimeError;
-use crate::runtime::ids::PetalKindId;
+use crate::runtime::ids::{EmitterId, PetalKindId};
 use crate::runtime::kernel::life::Life;
 use crate::InvalidParameter;
 
@@ -134,11 +134,8 @@ impl PetalField {
     /// and start moving at the next sub-step. Allocates nothing. Errors: an unknown
     /// emitter, an invalid area, a non-finite velocity or an unknown kind, with the
     /// field left untouched.
-    pub fn burst(&mut self, emitter: usize, burst: &Burst) -> Result<usize, RuntimeError> {
-        let state = self
-            .emitters
-            .get(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+    pub fn burst(&mut self, emitter: EmitterId, burst: &Burst) -> Result<usize, RuntimeError> {
+        let state = self.emitter_state(emitter)?;
         burst.area.validate(emitter)?;
         burst.area.check_ground(emitter, &*self.world.ground)?;
         if !burst.velocity.is_finite() {
@@ -166,7 +163,7 @@ impl PetalField {
                 continue;
             }
             self.spawn_one(
-                emitter,
+                emitter.index(),
                 start + rel,
                 &burst.area,
                 burst.kind,
@@ -176,7 +173,7 @@ impl PetalField {
             spawned += 1;
             cursor = (rel + 1) % count;
         }
-        self.emitters[emitter].cursor = cursor;
+        self.emitters[emitter.index()].cursor = cursor;
         Ok(spawned)
     }
 
@@ -241,7 +238,9 @@ mod extent_tests {
             min: Vec3::new(-3e38, 1.0, -3e38),
             max: Vec3::new(3e38, 3e38, 3e38),
         };
-        let err = field.burst(0, &Burst::in_area(huge, 100)).unwrap_err();
+        let err = field
+            .burst(EmitterId::new(0), &Burst::in_area(huge, 100))
+            .unwrap_err();
         assert!(matches!(err, RuntimeError::InvalidArea { .. }), "{err}");
         assert!(err.to_string().contains("1e6"), "{err}");
         // The largest box accepted gives finite petals.
@@ -250,7 +249,12 @@ mod extent_tests {
             min: Vec3::new(-e, 1.0, -e),
             max: Vec3::splat(e),
         };
-        assert_eq!(field.burst(0, &Burst::in_area(widest, 100)).unwrap(), 100);
+        assert_eq!(
+            field
+                .burst(EmitterId::new(0), &Burst::in_area(widest, 100))
+                .unwrap(),
+            100
+        );
         field.step(1.0 / 60.0).unwrap();
         assert!(field
             .instances()

@@ -5,6 +5,7 @@
 use super::{PetalField, MAX_TOTAL_BUDGET};
 use crate::runtime::emitter::{check_soft_cap, EmitterArea, EmitterConfig, EmitterState};
 use crate::runtime::error::RuntimeError;
+use crate::runtime::ids::{EmitterId, SlotId};
 use crate::runtime::kernel::life::Life;
 use crate::runtime::kernel::state::HIDDEN;
 
@@ -25,8 +26,8 @@ impl PetalField {
     /// a live petal there; a free slot, or one already fading under [`Removal::Fade`], is
     /// left as it is. Allocates nothing; the slot is free for its emitter from the next
     /// sub-step on ([`Removal::Immediate`]) or once faded.
-    pub fn kill(&mut self, slot: usize, how: Removal) -> Result<bool, RuntimeError> {
-        self.check_slot(slot)?;
+    pub fn kill(&mut self, slot: SlotId, how: Removal) -> Result<bool, RuntimeError> {
+        let slot = self.check_slot(slot)?;
         let life = self.phases[slot];
         if life == Life::Free {
             return Ok(false);
@@ -48,29 +49,27 @@ impl PetalField {
     }
 
     /// Moves emitter `emitter`'s release area; petals already released stay where they are.
-    pub fn set_area(&mut self, emitter: usize, area: EmitterArea) -> Result<(), RuntimeError> {
-        let state = self
-            .emitters
-            .get_mut(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+    pub fn set_area(&mut self, emitter: EmitterId, area: EmitterArea) -> Result<(), RuntimeError> {
+        self.emitter_state(emitter)?;
         area.validate(emitter)?;
         area.check_ground(emitter, &*self.world.ground)?;
-        state.area = area;
-        self.config.emitters[emitter].area = area;
+        self.emitters[emitter.index()].area = area;
+        self.config.emitters[emitter.index()].area = area;
         Ok(())
     }
 
     /// Sets emitter `emitter`'s soft cap: its steady spawning stops while `cap` of its petals
     /// are alive (`cap` in [1, budget]; `None` lifts the cap). Petals above a lowered cap are
     /// not removed: they live out their lives. Bursts ignore the cap.
-    pub fn set_soft_cap(&mut self, emitter: usize, cap: Option<usize>) -> Result<(), RuntimeError> {
-        let state = self
-            .emitters
-            .get_mut(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+    pub fn set_soft_cap(
+        &mut self,
+        emitter: EmitterId,
+        cap: Option<usize>,
+    ) -> Result<(), RuntimeError> {
+        let state = self.emitter_state_mut(emitter)?;
         check_soft_cap(emitter, cap, state.count as usize)?;
         state.soft_cap = cap.map(|c| c as u32);
-        self.config.emitters[emitter].soft_cap = cap;
+        self.config.emitters[emitter.index()].soft_cap = cap;
         Ok(())
     }
 
@@ -81,11 +80,8 @@ impl PetalField {
     /// instance slice moves: call between frames, not inside a zero-allocation loop. Errors:
     /// an unknown emitter, a smaller budget, a total over [`MAX_TOTAL_BUDGET`], or
     /// [`RuntimeError::OutOfMemory`], each leaving the field as it was.
-    pub fn grow_budget(&mut self, emitter: usize, budget: usize) -> Result<(), RuntimeError> {
-        let state = self
-            .emitters
-            .get(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+    pub fn grow_budget(&mut self, emitter: EmitterId, budget: usize) -> Result<(), RuntimeError> {
+        let state = self.emitter_state(emitter)?;
         let current = state.count as usize;
         if budget < current {
             return Err(RuntimeError::BudgetShrink {
@@ -104,20 +100,19 @@ impl PetalField {
         }
         let at = (state.start + state.count) as usize;
         self.insert_slots(at, extra)?;
-        for later in &mut self.emitters[emitter + 1..] {
+        for later in &mut self.emitters[emitter.index() + 1..] {
             later.start += extra as u32;
         }
-        let state = &mut self.emitters[emitter];
-        state.count = budget as u32;
-        self.config.emitters[emitter].budget = budget;
+        self.emitters[emitter.index()].count = budget as u32;
+        self.config.emitters[emitter.index()].budget = budget;
         Ok(())
     }
 
     /// Adds an emitter after the existing ones, with its own new slots (the last
-    /// `config.budget` of the field), and returns its index. Existing petals and slots are
+    /// `config.budget` of the field), and returns its id. Existing petals and slots are
     /// untouched. Reallocates like [`PetalField::grow_budget`].
-    pub fn add_emitter(&mut self, config: EmitterConfig) -> Result<usize, RuntimeError> {
-        let index = self.emitters.len();
+    pub fn add_emitter(&mut self, config: EmitterConfig) -> Result<EmitterId, RuntimeError> {
+        let index = EmitterId::new(self.emitters.len());
         let start = self.capacity() as u64;
         let total = start + config.budget as u64;
         if total > MAX_TOTAL_BUDGET as u64 {
@@ -145,7 +140,7 @@ impl PetalField {
     /// so adding and removing emitters over and over runs in constant memory.
     ///
     /// # Errors
-    /// [`RuntimeError::UnknownEmitter`] for an index that is not an emitter of the field.
+    /// [`RuntimeError::UnknownEmitter`] for an id that is not an emitter of the field.
     ///
     /// ```
     /// use freefall_core::glam::Vec3;
@@ -163,12 +158,9 @@ impl PetalField {
     /// ```
     pub fn remove_emitter(
         &mut self,
-        emitter: usize,
+        emitter: EmitterId,
     ) -> Result<std::ops::Range<usize>, RuntimeError> {
-        let state = self
-            .emitters
-            .get(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+        let state = self.emitter_state(emitter)?;
         let (at, n) = (state.start as usize, state.count as usize);
         let len = self.instances.len();
         self.petals.remove(len, at, n);
@@ -178,9 +170,9 @@ impl PetalField {
         self.born.drain(at..at + n);
         self.slot_kinds.drain(at..at + n);
         self.kicks.retain_mut(|k| k.shift_out(at as u32, n as u32));
-        self.emitters.remove(emitter);
-        self.config.emitters.remove(emitter);
-        for later in &mut self.emitters[emitter..] {
+        self.emitters.remove(emitter.index());
+        self.config.emitters.remove(emitter.index());
+        for later in &mut self.emitters[emitter.index()..] {
             later.start -= n as u32;
         }
         Ok(at..at + n)
@@ -217,10 +209,10 @@ impl PetalField {
         Ok(())
     }
 
-    /// `Err(UnknownSlot)` unless `slot` is a slot of the field.
-    pub(super) fn check_slot(&self, slot: usize) -> Result<(), RuntimeError> {
-        if slot < self.capacity() {
-            Ok(())
+    /// The index of `slot`, or `Err(UnknownSlot)` unless it is a slot of the field.
+    pub(super) fn check_slot(&self, slot: SlotId) -> Result<usize, RuntimeError> {
+        if slot.index() < self.capacity() {
+            Ok(slot.index())
         } else {
             Err(RuntimeError::UnknownSlot {
                 slot,
@@ -228,10 +220,28 @@ impl PetalField {
             })
         }
     }
+
+    /// The state of `emitter`, or `Err(UnknownEmitter)`.
+    pub(super) fn emitter_state(&self, emitter: EmitterId) -> Result<&EmitterState, RuntimeError> {
+        self.emitters
+            .get(emitter.index())
+            .ok_or(RuntimeError::UnknownEmitter(emitter))
+    }
+
+    /// [`PetalField::emitter_state`], to change.
+    pub(super) fn emitter_state_mut(
+        &mut self,
+        emitter: EmitterId,
+    ) -> Result<&mut EmitterState, RuntimeError> {
+        self.emitters
+            .get_mut(emitter.index())
+            .ok_or(RuntimeError::UnknownEmitter(emitter))
+    }
 }
 
 #[cfg(test)]
 mod tests {
+    use crate::runtime::EmitterId;
     use crate::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
     use glam::Vec3;
 
@@ -272,7 +282,7 @@ mod tests {
                     MotionLibrary::DEMO_PETAL,
                 ))
                 .unwrap();
-            assert_eq!(tree, 1);
+            assert_eq!(tree, EmitterId::new(1));
             // Petals from the extra emitter, some of them thrown (kicks to drop).
             let thrown = crate::runtime::Burst::in_area(area(3.0), 20).with_velocity(Vec3::X);
             cycled.burst(tree, &thrown).unwrap();
@@ -299,10 +309,12 @@ mod tests {
             assert_eq!(cycled.phases, plain.phases, "cycle {cycle}");
         }
         assert!(plain.alive() > 100, "{} alive", plain.alive());
-        assert!(matches!(
-            cycled.remove_emitter(1),
-            Err(super::super::RuntimeError::UnknownEmitter(1))
-        ));
+        assert_eq!(
+            cycled.remove_emitter(EmitterId::new(1)),
+            Err(super::super::RuntimeError::UnknownEmitter(EmitterId::new(
+                1
+            )))
+        );
     }
 
     /// Removing an emitter in the middle moves the later emitter's petals down, intact.
@@ -333,7 +345,10 @@ mod tests {
         assert_eq!(f.remove_emitter(middle).unwrap(), 300..350);
         assert_eq!(f.instances()[300..370], before[..]);
         assert_eq!(f.phases[300..370], phases[..]);
-        assert_eq!(f.emitter_slots(last - 1).unwrap(), 300..370);
+        assert_eq!(
+            f.emitter_slots(EmitterId::new(last.index() - 1)).unwrap(),
+            300..370
+        );
         f.step(1.0 / 60.0).unwrap();
         assert!(f.instances()[300..370]
             .iter()

@@ -1,6 +1,7 @@
 //! The fast kernel against its specification, the scalar one, bit for bit, on fields that
 //! use every world feature; and the output of the default configuration pinned.
 
+use crate::runtime::EmitterId;
 use std::sync::Arc;
 
 use glam::{Quat, Vec2, Vec3};
@@ -163,7 +164,7 @@ fn run(kernel: Kernel, threads: usize, mut check: impl FnMut(usize, &PetalField)
             if frame % 60 == 30 {
                 let burst = Burst::at_point(Vec3::new(-2.0, 5.0, 1.0), 150)
                     .with_velocity(Vec3::new(4.0, 2.0, -1.0));
-                field.burst(0, &burst).unwrap();
+                field.burst(EmitterId::new(0), &burst).unwrap();
             }
             if frame % 45 == 10 {
                 let x = 5.0 - 0.02 * frame as f32;

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use super::config::FieldConfig;
 use super::emitter::{EmitterArea, EmitterState};
 use super::error::RuntimeError;
-use super::ids::PetalKindId;
+use super::ids::{EmitterId, PetalKindId};
 use super::instance::Instance;
 use super::kernel::contact::ContactRules;
 use super::kernel::lanes::LANES;
@@ -164,8 +164,9 @@ impl PetalField {
             if total + e.budget as u64 > MAX_TOTAL_BUDGET as u64 {
                 return Err(RuntimeError::BudgetTooLarge(total + e.budget as u64));
             }
-            emitters.push(EmitterState::new(e, i, total as u32, &motions)?);
-            e.area.check_ground(i, &FlatGround::ZERO)?;
+            let id = EmitterId::new(i);
+            emitters.push(EmitterState::new(e, id, total as u32, &motions)?);
+            e.area.check_ground(id, &FlatGround::ZERO)?;
             total += e.budget as u64;
         }
         let n = total as usize;
@@ -239,16 +240,12 @@ impl PetalField {
     }
 
     /// Changes an emitter's spawn rate (petals per second, finite, ≥ 0).
-    pub fn set_spawn_rate(&mut self, emitter: usize, rate: f32) -> Result<(), RuntimeError> {
+    pub fn set_spawn_rate(&mut self, emitter: EmitterId, rate: f32) -> Result<(), RuntimeError> {
         if !(rate.is_finite() && rate >= 0.0) {
             return Err(RuntimeError::InvalidSpawnRate { emitter, rate });
         }
-        let e = self
-            .emitters
-            .get_mut(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
-        e.spawn_rate = rate;
-        self.config.emitters[emitter].spawn_rate = rate;
+        self.emitter_state_mut(emitter)?.spawn_rate = rate;
+        self.config.emitters[emitter.index()].spawn_rate = rate;
         Ok(())
     }
 

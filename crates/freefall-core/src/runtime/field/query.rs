@@ -8,7 +8,7 @@ use glam::Vec3;
 use super::PetalField;
 use crate::runtime::emitter::EmitterSettings;
 use crate::runtime::error::RuntimeError;
-use crate::runtime::ids::PetalKindId;
+use crate::runtime::ids::{EmitterId, PetalKindId, SlotId};
 use crate::runtime::kernel::life::Life;
 use crate::runtime::rng::seed_key;
 use crate::InvalidParameter;
@@ -47,7 +47,7 @@ pub struct Petal {
     /// Its phase (never [`Phase::Free`]).
     pub phase: Phase,
     /// The emitter that released it (owner of the slot).
-    pub emitter: usize,
+    pub emitter: EmitterId,
     /// Its kind (which motions it plays, its size and tint).
     pub kind: PetalKindId,
     /// Seconds since it was released (field time).
@@ -58,44 +58,44 @@ pub struct Petal {
 
 impl PetalField {
     /// Phase of `slot`.
-    pub fn phase(&self, slot: usize) -> Result<Phase, RuntimeError> {
-        self.check_slot(slot)?;
-        Ok(Phase::of(self.phases[slot]))
+    pub fn phase(&self, slot: SlotId) -> Result<Phase, RuntimeError> {
+        Ok(Phase::of(self.phases[self.check_slot(slot)?]))
     }
 
     /// The petal in `slot`, or `None` when the slot is free.
-    pub fn petal(&self, slot: usize) -> Result<Option<Petal>, RuntimeError> {
+    pub fn petal(&self, slot: SlotId) -> Result<Option<Petal>, RuntimeError> {
         let phase = self.phase(slot)?;
         if phase == Phase::Free {
             return Ok(None);
         }
+        let emitter = self.emitter_of(slot)?;
+        let i = slot.index();
         Ok(Some(Petal {
             phase,
-            emitter: self.emitter_of(slot)?,
-            kind: PetalKindId::new(self.slot_kinds[slot] as usize),
-            age: self.clock.time() - self.born[slot],
-            position: Vec3::from_array(self.instances[slot].position),
+            emitter,
+            kind: PetalKindId::new(self.slot_kinds[i] as usize),
+            age: self.clock.time() - self.born[i],
+            position: Vec3::from_array(self.instances[i].position),
         }))
     }
 
     /// The emitter that owns `slot`.
-    pub fn emitter_of(&self, slot: usize) -> Result<usize, RuntimeError> {
-        self.check_slot(slot)?;
+    pub fn emitter_of(&self, slot: SlotId) -> Result<EmitterId, RuntimeError> {
+        let slot = self.check_slot(slot)?;
         // Ranges are contiguous and in emitter order: the last one starting at or before it.
-        Ok(self
-            .emitters
-            .partition_point(|e| e.start as usize <= slot)
-            .saturating_sub(1))
+        Ok(EmitterId::new(
+            self.emitters
+                .partition_point(|e| e.start as usize <= slot)
+                .saturating_sub(1),
+        ))
     }
 
     /// The slots emitter `emitter` owns: a contiguous range of [`PetalField::instances`].
     /// Emitters own consecutive ranges in config order (emitter 0 first), each as long as
-    /// its budget.
-    pub fn emitter_slots(&self, emitter: usize) -> Result<Range<usize>, RuntimeError> {
-        let e = self
-            .emitters
-            .get(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+    /// its budget. The range is of slot indices, to slice the per-slot arrays with; name one
+    /// slot of it as `SlotId::new(i)`.
+    pub fn emitter_slots(&self, emitter: EmitterId) -> Result<Range<usize>, RuntimeError> {
+        let e = self.emitter_state(emitter)?;
         Ok(e.start as usize..(e.start + e.count) as usize)
     }
 
@@ -104,16 +104,18 @@ impl PetalField {
         self.emitters.len()
     }
 
+    /// The ids of the emitters, in slot order (emitter 0 first).
+    pub fn emitter_ids(&self) -> impl ExactSizeIterator<Item = EmitterId> {
+        (0..self.emitters.len()).map(EmitterId::new)
+    }
+
     /// Emitter `emitter` as it stands now (spawn rate, area, soft cap and budget changes
     /// applied): what a backend that spawns the petals elsewhere reproduces.
     ///
     /// # Errors
-    /// [`RuntimeError::UnknownEmitter`] for an index past [`PetalField::emitter_count`].
-    pub fn emitter_settings(&self, emitter: usize) -> Result<EmitterSettings, RuntimeError> {
-        self.emitters
-            .get(emitter)
-            .map(|e| e.settings())
-            .ok_or(RuntimeError::UnknownEmitter(emitter))
+    /// [`RuntimeError::UnknownEmitter`] for an id past [`PetalField::emitter_count`].
+    pub fn emitter_settings(&self, emitter: EmitterId) -> Result<EmitterSettings, RuntimeError> {
+        self.emitter_state(emitter).map(|e| e.settings())
     }
 
     /// The seed's part of every spawn's random-stream key (a SplitMix64 finaliser of the
@@ -146,13 +148,13 @@ impl PetalField {
 
     /// The airborne petals as `(slot, position)`, in slot order (position: world, metres).
     /// Walks every slot: O(capacity).
-    pub fn airborne_petals(&self) -> impl Iterator<Item = (usize, Vec3)> + '_ {
+    pub fn airborne_petals(&self) -> impl Iterator<Item = (SlotId, Vec3)> + '_ {
         self.phases
             .iter()
             .zip(&self.instances)
             .enumerate()
             .filter(|(_, (&p, _))| p == Life::Falling)
-            .map(|(i, (_, inst))| (i, Vec3::from_array(inst.position)))
+            .map(|(i, (_, inst))| (SlotId::new(i), Vec3::from_array(inst.position)))
     }
 
     /// The airborne petal nearest to `point` within `radius` metres (inclusive), as
@@ -163,7 +165,7 @@ impl PetalField {
         &self,
         point: Vec3,
         radius: f32,
-    ) -> Result<Option<(usize, Vec3)>, RuntimeError> {
+    ) -> Result<Option<(SlotId, Vec3)>, RuntimeError> {
         if !point.is_finite() {
             return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
                 "point",
@@ -178,7 +180,7 @@ impl PetalField {
                 "finite and >= 0 m",
             )));
         }
-        let mut best: Option<(usize, Vec3)> = None;
+        let mut best: Option<(SlotId, Vec3)> = None;
         let mut best_d2 = radius * radius;
         for (slot, position) in self.airborne_petals() {
             let d2 = position.distance_squared(point);

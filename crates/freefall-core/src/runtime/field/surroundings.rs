@@ -8,6 +8,7 @@ use std::sync::Arc;
 use super::burst::Kick;
 use super::PetalField;
 use crate::runtime::error::RuntimeError;
+use crate::runtime::ids::EmitterId;
 use crate::runtime::kernel::life::Life;
 use crate::runtime::kernel::state::WindHold;
 use crate::runtime::kernel::world::ColliderHandle;
@@ -40,7 +41,7 @@ impl PetalField {
     /// As [`PetalField::set_ground`].
     pub fn set_shared_ground(&mut self, ground: Arc<dyn Ground>) -> Result<(), RuntimeError> {
         for (i, e) in self.emitters.iter().enumerate() {
-            e.area.check_ground(i, &*ground)?;
+            e.area.check_ground(EmitterId::new(i), &*ground)?;
         }
         self.world.set_ground(ground);
         Ok(())
