@@ -53,9 +53,9 @@ pub use freefall_bake as bake;
 pub use freefall_gpu as gpu;
 
 /// The handful of types a game touches: bodies and fluids, synthesis presets and the
-/// synthesizer, the petal field with its emitters and motion library, wind, the ground and
-/// colliders, the instance record a renderer uploads, the database, the error types, and
-/// glam's `Vec3` / `Quat`.
+/// synthesizer, the petal field with its emitters, motion library and typed ids, wind, the
+/// ground and colliders, the instance record a renderer uploads, the database, the error
+/// types, and glam's `Vec3` / `Quat`.
 ///
 /// ```
 /// use freefall::prelude::*;
@@ -86,6 +86,7 @@ pub mod prelude {
         EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, RuntimeError,
         SynthesizedFalls,
     };
+    pub use freefall_core::runtime::{EmitterId, PetalKindId, SlotId};
     pub use freefall_core::synthesis::{Preset, Release, SynthesisError, Synthesizer, Trajectory};
     pub use freefall_core::wind::{
         StillAir, UniformWind, WindError, WindField, WindFieldConfig, WindSource,
