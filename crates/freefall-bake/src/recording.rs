@@ -767,7 +767,8 @@ mod tests {
         let spec = StormSpec::new(petal.clone(), 1 << 24, 1.0, 30.0);
         let err = Bake::storm(&synth(), &spec, |_, _| {}).unwrap_err();
         assert!(
-            err.to_string().contains("petals must be in 1..=1048576"),
+            err.to_string()
+                .contains("petals = 16777216 is invalid: expected in 1..=1048576"),
             "{err}"
         );
         // Exactly at the bound it is accepted by the check (not recorded here).
@@ -784,7 +785,8 @@ mod tests {
             let err = Bake::falls(&synth(), &FallsSpec::new(paper.clone(), count), |_, _| {})
                 .unwrap_err();
             assert!(
-                err.to_string().contains("count must be in 1..=16777216"),
+                err.to_string()
+                    .contains("is invalid: expected in 1..=16777216"),
                 "{err}"
             );
         }

@@ -228,7 +228,7 @@ fn huge_bakes_are_refused_up_front_naming_their_size() {
             vec![
                 "--preset", "petal", "--storm", "1", "--petals", "16777216", "--out", glb,
             ],
-            "petals must be in 1..=1048576",
+            "petals = 16777216 is invalid: expected in 1..=1048576",
         ),
         (
             vec![
@@ -238,11 +238,11 @@ fn huge_bakes_are_refused_up_front_naming_their_size() {
         ),
         (
             vec!["--preset", "petal", "--count", "4294967295", "--out", csv],
-            "count must be in 1..=16777216",
+            "count = 4294967295 is invalid: expected in 1..=16777216",
         ),
         (
             vec!["--preset", "petal", "--count", "4294967296", "--out", csv],
-            "count must be in 1..=16777216",
+            "count = 4294967296 is invalid: expected in 1..=16777216",
         ),
         (
             vec!["--preset", "paper", "--count", "16000000", "--out", csv],
