@@ -50,7 +50,8 @@ pub enum Unsupported {
 /// use freefall_core::wind::SineGusts;
 /// use freefall_gpu::{unsupported, Unsupported};
 /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
-/// let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 10.0, 100, MotionLibrary::DEMO_PETAL)]);
+/// let emitter = EmitterConfig::new(area, 10.0, 100, MotionLibrary::DEMO_PETAL);
+/// let config = FieldConfig::new(1, vec![emitter]);
 /// let field = PetalField::new(config, MotionLibrary::demo(2, 1))?;
 /// assert_eq!(unsupported(&field), None);
 /// let gusty = field.with_wind(SineGusts { mean: Vec3::X, amplitude: 0.5, wavelength: 3.0 });

@@ -39,10 +39,8 @@ impl GpuTables {
     /// use freefall_core::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
     /// use freefall_gpu::GpuTables;
     /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
-    /// let field = PetalField::new(
-    ///     FieldConfig::new(7, vec![EmitterConfig::new(area, 100.0, 500, MotionLibrary::DEMO_PETAL)]),
-    ///     MotionLibrary::demo(4, 1),
-    /// )?;
+    /// let emitter = EmitterConfig::new(area, 100.0, 500, MotionLibrary::DEMO_PETAL);
+    /// let field = PetalField::new(FieldConfig::new(7, vec![emitter]), MotionLibrary::demo(4, 1))?;
     /// let tables = GpuTables::new(&field);
     /// assert_eq!(tables.field.capacity, 500);
     /// assert_eq!(tables.clips.len(), 8); // 4 petal motions, 4 confetti

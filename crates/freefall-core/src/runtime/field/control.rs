@@ -146,11 +146,12 @@ impl PetalField {
     /// use freefall_core::glam::Vec3;
     /// use freefall_core::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
     /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
+    /// let petal = MotionLibrary::DEMO_PETAL;
     /// let mut field = PetalField::new(
-    ///     FieldConfig::new(1, vec![EmitterConfig::new(area, 50.0, 100, MotionLibrary::DEMO_PETAL)]),
+    ///     FieldConfig::new(1, vec![EmitterConfig::new(area, 50.0, 100, petal)]),
     ///     MotionLibrary::demo(2, 1),
     /// )?;
-    /// let tree = field.add_emitter(EmitterConfig::new(area, 50.0, 400, MotionLibrary::DEMO_PETAL))?;
+    /// let tree = field.add_emitter(EmitterConfig::new(area, 50.0, 400, petal))?;
     /// field.step(1.0 / 60.0)?;
     /// assert_eq!(field.remove_emitter(tree)?, 100..500);
     /// assert_eq!((field.capacity(), field.emitter_count()), (100, 1));
