@@ -3,7 +3,7 @@
 use freefall_core::glam::{Quat, Vec3};
 use freefall_core::runtime::{
     EmitterArea, EmitterConfig, FieldConfig, Instance, MeshOutline, MotionLibrary, PetalField,
-    SynthesizedFalls,
+    SlotId, SynthesizedFalls,
 };
 use freefall_core::synthesis::{Preset, Release, Synthesizer, TrajectorySample};
 use freefall_core::wind::SineGusts;
@@ -455,7 +455,7 @@ impl Bake {
             frames.push(field.instances().to_vec());
             let now = field.time();
             for slot in 0..field.capacity() {
-                match field.petal(slot)? {
+                match field.petal(SlotId::new(slot))? {
                     None => {
                         births[slot] = None;
                         life[slot] = 0;
@@ -767,7 +767,8 @@ mod tests {
         let spec = StormSpec::new(petal.clone(), 1 << 24, 1.0, 30.0);
         let err = Bake::storm(&synth(), &spec, |_, _| {}).unwrap_err();
         assert!(
-            err.to_string().contains("petals must be in 1..=1048576"),
+            err.to_string()
+                .contains("petals = 16777216 is invalid: expected in 1..=1048576"),
             "{err}"
         );
         // Exactly at the bound it is accepted by the check (not recorded here).
@@ -784,7 +785,8 @@ mod tests {
             let err = Bake::falls(&synth(), &FallsSpec::new(paper.clone(), count), |_, _| {})
                 .unwrap_err();
             assert!(
-                err.to_string().contains("count must be in 1..=16777216"),
+                err.to_string()
+                    .contains("is invalid: expected in 1..=16777216"),
                 "{err}"
             );
         }
@@ -802,7 +804,15 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 100.0, 100_000, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(
+                area,
+                100.0,
+                100_000,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(config, motions).unwrap();
         let appearance = Appearance::of_preset(&Preset::by_name("petal").unwrap());
         let err = Bake::record(&mut field, 1000.0, 30.0, appearance, |_, _| {}).unwrap_err();
@@ -818,7 +828,15 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 100.0, 10, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(
+                area,
+                100.0,
+                10,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(config, motions).unwrap();
         let good = Appearance::of_preset(&Preset::by_name("petal").unwrap());
         for bad in [
@@ -852,7 +870,10 @@ mod tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(1, vec![EmitterConfig::new(area, 0.0, 10, 0)]);
+        let config = FieldConfig::new(
+            1,
+            vec![EmitterConfig::new(area, 0.0, 10, MotionLibrary::DEMO_PETAL)],
+        );
         let mut field = PetalField::new(config, MotionLibrary::demo(2, 1)).unwrap();
         let appearance = Appearance::of_preset(&Preset::by_name("petal").unwrap());
         let bake = Bake::record(&mut field, 1.0, 10.0, appearance, |_, _| {}).unwrap();

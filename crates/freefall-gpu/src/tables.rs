@@ -39,10 +39,8 @@ impl GpuTables {
     /// use freefall_core::runtime::{EmitterArea, EmitterConfig, FieldConfig, MotionLibrary, PetalField};
     /// use freefall_gpu::GpuTables;
     /// let area = EmitterArea::Disk { center: Vec3::new(0.0, 3.0, 0.0), radius: 1.0 };
-    /// let field = PetalField::new(
-    ///     FieldConfig::new(7, vec![EmitterConfig::new(area, 100.0, 500, 0)]),
-    ///     MotionLibrary::demo(4, 1),
-    /// )?;
+    /// let emitter = EmitterConfig::new(area, 100.0, 500, MotionLibrary::DEMO_PETAL);
+    /// let field = PetalField::new(FieldConfig::new(7, vec![emitter]), MotionLibrary::demo(4, 1))?;
     /// let tables = GpuTables::new(&field);
     /// assert_eq!(tables.field.capacity, 500);
     /// assert_eq!(tables.clips.len(), 8); // 4 petal motions, 4 confetti
@@ -59,7 +57,7 @@ impl GpuTables {
                 first: poses.len() as u32,
                 intervals: clip.intervals,
                 duration: clip.duration,
-                kind: clip.kind as u32,
+                kind: clip.kind.index() as u32,
                 loop_offset: clip.loop_offset.to_array(),
                 pad: 0.0,
             });
@@ -81,13 +79,14 @@ impl GpuTables {
             })
             .collect();
         let mut mix = Vec::new();
-        let emitters = (0..field.emitter_count())
-            .filter_map(|i| field.emitter_settings(i).ok())
+        let emitters = field
+            .emitter_ids()
+            .filter_map(|id| field.emitter_settings(id).ok())
             .map(|e| {
                 let mix_first = mix.len() as u32;
                 mix.extend(e.kind_mix.iter().map(|&(cumulative, kind)| GpuMixEntry {
                     cumulative,
-                    kind: kind as u32,
+                    kind: kind.index() as u32,
                     pad: [0; 2],
                 }));
                 let (area_kind, area_a, area_b) = match e.area {
@@ -147,15 +146,20 @@ impl GpuTables {
 mod tests {
     use super::*;
     use freefall_core::glam::Vec3;
-    use freefall_core::runtime::{EmitterConfig, FieldConfig, MotionLibrary, TimeStepping};
+    use freefall_core::runtime::{
+        EmitterConfig, EmitterId, FieldConfig, MotionLibrary, TimeStepping,
+    };
 
     fn field(stepping: TimeStepping) -> PetalField {
         let area = EmitterArea::Box {
             min: Vec3::new(-1.0, 2.0, -1.0),
             max: Vec3::new(1.0, 3.0, 1.0),
         };
-        let mut e = EmitterConfig::new(area, 50.0, 100, 0);
-        e.mix = vec![(0, 1.0), (1, 3.0)];
+        let mut e = EmitterConfig::new(area, 50.0, 100, MotionLibrary::DEMO_PETAL);
+        e.mix = vec![
+            (MotionLibrary::DEMO_PETAL, 1.0),
+            (MotionLibrary::DEMO_CONFETTI, 3.0),
+        ];
         e.soft_cap = Some(80);
         let mut config = FieldConfig::new(3, vec![e]);
         config.stepping = stepping;
@@ -191,7 +195,7 @@ mod tests {
         let key = f.spawn_seed_key();
         assert_eq!(t.field.seed_key, [key as u32, (key >> 32) as u32]);
         // Changes made after creation are what the tables show.
-        f.set_spawn_rate(0, 7.5).unwrap();
+        f.set_spawn_rate(EmitterId::new(0), 7.5).unwrap();
         assert_eq!(GpuTables::new(&f).emitters[0].spawn_rate, 7.5);
     }
 

@@ -3,7 +3,8 @@
 
 use freefall_core::glam::Vec3;
 use freefall_core::runtime::{
-    EmitterArea, EmitterConfig, FieldConfig, Instance, MotionLibrary, PetalField, Phase,
+    EmitterArea, EmitterConfig, EmitterId, FieldConfig, Instance, MotionLibrary, PetalField, Phase,
+    SlotId,
 };
 use freefall_core::wind::{
     FieldLayout, SineGusts, WindField, WindFieldConfig, WindSource, KOLMOGOROV_BETA,
@@ -50,10 +51,16 @@ fn field_in(layout: FieldLayout, size: usize) -> (PetalField, Arc<WindField>) {
         min: Vec3::new(1.0, 2.0, -1.0),
         max: Vec3::new(2.5, 3.5, 1.0),
     };
-    let mut mixed = EmitterConfig::new(boxed, 150.0, 600, 0);
-    mixed.mix = vec![(0, 1.0), (1, 2.0)];
+    let mut mixed = EmitterConfig::new(boxed, 150.0, 600, MotionLibrary::DEMO_PETAL);
+    mixed.mix = vec![
+        (MotionLibrary::DEMO_PETAL, 1.0),
+        (MotionLibrary::DEMO_CONFETTI, 2.0),
+    ];
     mixed.soft_cap = Some(400);
-    let emitters = vec![EmitterConfig::new(disk, 180.0, 1400, 0), mixed];
+    let emitters = vec![
+        EmitterConfig::new(disk, 180.0, 1400, MotionLibrary::DEMO_PETAL),
+        mixed,
+    ];
     let config = FieldConfig::new(11, emitters);
     let wind = Arc::new(
         WindField::generate(&WindFieldConfig {
@@ -152,7 +159,7 @@ fn compare(cpu: &PetalField, gpu: &GpuSnapshot) -> Tally {
         worst_rotation: 0.0,
     };
     for (slot, (ic, ig)) in cpu.instances().iter().zip(&gpu.instances).enumerate() {
-        let pc = cpu.phase(slot).unwrap();
+        let pc = cpu.phase(SlotId::new(slot)).unwrap();
         let pg = gpu.phases[slot];
         if pc != Phase::Free || pg != Phase::Free {
             t.live += 1;
@@ -326,6 +333,8 @@ fn what_the_gpu_update_cannot_run_is_refused_with_an_error() {
     let (ok, _) = field();
     let mut update = GpuUpdate::new(&gpu.device, ok).unwrap();
     assert!(update.step(&gpu.device, &gpu.queue, f32::NAN).is_err());
-    assert!(update.set_spawn_rate(&gpu.queue, 0, -1.0).is_err());
+    assert!(update
+        .set_spawn_rate(&gpu.queue, EmitterId::new(0), -1.0)
+        .is_err());
     assert_eq!(update.time(), 0.0);
 }

@@ -1,9 +1,11 @@
-//! The frame-time slicing of [`PetalField::step`](super::PetalField::step) as a standalone
-//! [`SubStepClock`]: a backend that advances the petals elsewhere (a compute shader) runs one
-//! on the CPU to slice time exactly as the CPU runtime does.
+//! The frame-time slicing of [`PetalField::step`] as a value of its own: the field owns
+//! one, and a GPU backend runs another on the CPU to dispatch exactly the sub-steps the CPU
+//! field would run.
 
-use super::config::{FieldConfig, TimeStepping};
-use super::error::RuntimeError;
+use crate::runtime::config::{FieldConfig, TimeStepping};
+use crate::runtime::error::RuntimeError;
+#[cfg(doc)]
+use crate::runtime::PetalField;
 
 /// The sub-steps one call of [`SubStepClock::advance`] asks for.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,7 +22,7 @@ pub struct SubSteps {
 
 impl SubSteps {
     /// Field time at the start of sub-step `k` (0-based) of this call, summed in f64 as
-    /// [`PetalField::step`](super::PetalField::step) sums it (bit-identical).
+    /// [`PetalField::step`] sums it (bit-identical).
     pub fn time(&self, k: u32) -> f64 {
         let mut t = self.start_time;
         for _ in 0..k {
@@ -30,7 +32,7 @@ impl SubSteps {
     }
 }
 
-/// The frame-time slicing of [`PetalField::step`](super::PetalField::step) on its own: the accumulator of
+/// The frame-time slicing of [`PetalField::step`] on its own: the accumulator of
 /// [`TimeStepping::Fixed`] (or the equal split of [`TimeStepping::PerFrame`]) and the
 /// stall rule, with the field time and sub-step count it implies. A GPU backend runs one of
 /// these on the CPU to decide how many sub-steps to dispatch per frame, so that it slices
@@ -93,12 +95,12 @@ impl SubStepClock {
         Ok(steps)
     }
 
-    /// Field time, seconds (as [`PetalField::time`](super::PetalField::time)).
+    /// Field time, seconds (as [`PetalField::time`]).
     pub fn time(&self) -> f64 {
         self.time
     }
 
-    /// Frame time received but not run yet, seconds (as [`PetalField::pending_time`](super::PetalField::pending_time)).
+    /// Frame time received but not run yet, seconds (as [`PetalField::pending_time`]).
     pub fn pending_time(&self) -> f64 {
         self.pending
     }
@@ -118,23 +120,29 @@ impl SubStepClock {
 
 #[cfg(test)]
 mod tests {
-    use super::super::emitter::{EmitterArea, EmitterConfig};
-    use super::super::field::PetalField;
-    use super::super::motion_library::MotionLibrary;
     use super::*;
+    use crate::runtime::{EmitterArea, EmitterConfig, MotionLibrary, PetalField};
     use glam::Vec3;
 
+    /// A small field stepped as `stepping` says.
     fn field(stepping: TimeStepping) -> PetalField {
-        let area = EmitterArea::Box {
-            min: Vec3::new(-1.0, 2.0, -1.0),
-            max: Vec3::new(1.0, 3.0, 1.0),
+        let disk = EmitterArea::Disk {
+            center: Vec3::new(0.0, 2.0, 0.0),
+            radius: 0.5,
         };
-        let mut e = EmitterConfig::new(area, 50.0, 100, 0);
-        e.mix = vec![(0, 1.0), (1, 3.0)];
-        e.soft_cap = Some(80);
-        let mut config = FieldConfig::new(3, vec![e]);
-        config.stepping = stepping;
-        PetalField::new(config, MotionLibrary::demo(3, 2)).unwrap()
+        let config = FieldConfig {
+            stepping,
+            ..FieldConfig::new(
+                5,
+                vec![EmitterConfig::new(
+                    disk,
+                    30.0,
+                    64,
+                    MotionLibrary::DEMO_CONFETTI,
+                )],
+            )
+        };
+        PetalField::new(config, MotionLibrary::demo(2, 3)).unwrap()
     }
 
     #[test]

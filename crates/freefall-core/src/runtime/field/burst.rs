@@ -3,11 +3,12 @@
 
 use glam::Vec3;
 
-use super::emitter::EmitterArea;
-use super::error::RuntimeError;
-use super::field::PetalField;
-use super::motion_library::PetalKindId;
-use super::state::phase;
+use super::PetalField;
+use crate::runtime::emitter::EmitterArea;
+use crate::runtime::error::RuntimeError;
+use crate::runtime::ids::{EmitterId, PetalKindId};
+use crate::runtime::kernel::life::Life;
+use crate::InvalidParameter;
 
 /// Standard gravity, m/s² (the relaxation time of a thrown petal is its descent speed / g).
 const G: f32 = 9.806_65;
@@ -74,7 +75,7 @@ impl Burst {
 
 /// A thrown petal's excess velocity, relaxing to zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Kick {
+pub(crate) struct Kick {
     /// Its slot.
     slot: u32,
     /// The slot's spawn count right after this petal's spawn: the kick is stale once the
@@ -133,22 +134,19 @@ impl PetalField {
     /// and start moving at the next sub-step. Allocates nothing. Errors: an unknown
     /// emitter, an invalid area, a non-finite velocity or an unknown kind, with the
     /// field left untouched.
-    pub fn burst(&mut self, emitter: usize, burst: &Burst) -> Result<usize, RuntimeError> {
-        let state = self
-            .emitters
-            .get(emitter)
-            .ok_or(RuntimeError::UnknownEmitter(emitter))?;
+    pub fn burst(&mut self, emitter: EmitterId, burst: &Burst) -> Result<usize, RuntimeError> {
+        let state = self.emitter_state(emitter)?;
         burst.area.validate(emitter)?;
         burst.area.check_ground(emitter, &*self.world.ground)?;
         if !burst.velocity.is_finite() {
-            return Err(RuntimeError::InvalidParameter {
-                name: "burst.velocity",
-                value: f64::NAN,
-                expected: "finite m/s",
-            });
+            return Err(RuntimeError::InvalidParameter(InvalidParameter::new(
+                "burst.velocity",
+                burst.velocity,
+                "finite m/s",
+            )));
         }
         if let Some(p) = burst.kind {
-            if p >= self.library.kinds().len() {
+            if p.index() >= self.library.kinds().len() {
                 return Err(RuntimeError::UnknownKind(p));
             }
         }
@@ -161,20 +159,21 @@ impl PetalField {
                 break;
             }
             let rel = (first + k) % count;
-            if self.phases[(start + rel) as usize] != phase::DEAD {
+            if self.phases[(start + rel) as usize] != Life::Free {
                 continue;
             }
             self.spawn_one(
-                emitter,
+                emitter.index(),
                 start + rel,
                 &burst.area,
                 burst.kind,
                 burst.velocity,
+                self.clock.time(),
             );
             spawned += 1;
             cursor = (rel + 1) % count;
         }
-        self.emitters[emitter].cursor = cursor;
+        self.emitters[emitter.index()].cursor = cursor;
         Ok(spawned)
     }
 
@@ -185,7 +184,7 @@ impl PetalField {
             let (phases, counts) = (&self.phases, &self.spawn_counts);
             self.kicks.retain(|k| {
                 let i = k.slot as usize;
-                phases[i] == phase::FALLING && counts[i] == k.generation
+                phases[i] == Life::Falling && counts[i] == k.generation
             });
         }
         self.kicks.push(kick);
@@ -201,7 +200,7 @@ impl PetalField {
         let (phases, counts, petals) = (&self.phases, &self.spawn_counts, &mut self.petals);
         self.kicks.retain_mut(|k| {
             let i = k.slot as usize;
-            if phases[i] != phase::FALLING || counts[i] != k.generation {
+            if phases[i] != Life::Falling || counts[i] != k.generation {
                 return false;
             }
             let decay = (-h / k.tau).exp();
@@ -225,13 +224,23 @@ mod extent_tests {
             center: Vec3::new(0.0, 3.0, 0.0),
             radius: 1.0,
         };
-        let config = FieldConfig::new(3, vec![EmitterConfig::new(area, 0.0, 100, 0)]);
+        let config = FieldConfig::new(
+            3,
+            vec![EmitterConfig::new(
+                area,
+                0.0,
+                100,
+                MotionLibrary::DEMO_PETAL,
+            )],
+        );
         let mut field = PetalField::new(config, MotionLibrary::demo(2, 1)).unwrap();
         let huge = EmitterArea::Box {
             min: Vec3::new(-3e38, 1.0, -3e38),
             max: Vec3::new(3e38, 3e38, 3e38),
         };
-        let err = field.burst(0, &Burst::in_area(huge, 100)).unwrap_err();
+        let err = field
+            .burst(EmitterId::new(0), &Burst::in_area(huge, 100))
+            .unwrap_err();
         assert!(matches!(err, RuntimeError::InvalidArea { .. }), "{err}");
         assert!(err.to_string().contains("1e6"), "{err}");
         // The largest box accepted gives finite petals.
@@ -240,7 +249,12 @@ mod extent_tests {
             min: Vec3::new(-e, 1.0, -e),
             max: Vec3::splat(e),
         };
-        assert_eq!(field.burst(0, &Burst::in_area(widest, 100)).unwrap(), 100);
+        assert_eq!(
+            field
+                .burst(EmitterId::new(0), &Burst::in_area(widest, 100))
+                .unwrap(),
+            100
+        );
         field.step(1.0 / 60.0).unwrap();
         assert!(field
             .instances()
