@@ -93,7 +93,7 @@ pub enum RuntimeError {
         drop: f32,
     },
     /// The motion table would exceed [`super::MAX_LIBRARY_SAMPLES`] pose
-    /// samples (96 bytes each: the sample and the kernel's interval record).
+    /// samples (64 bytes each: the sample and its interval to the next).
     #[error("motion library exceeds {max} pose samples", max = super::MAX_LIBRARY_SAMPLES)]
     LibraryTooLarge,
     /// The memory for the arrays could not be reserved.

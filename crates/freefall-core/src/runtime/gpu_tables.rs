@@ -9,9 +9,10 @@
 //!
 //! The GPU side starts from an empty field at time 0 (as after [`PetalField::reset`]) and
 //! must reproduce, per sub-step: the spawns of every emitter (round-robin over its slots,
-//! [`super::SPAWN_PROBE`] slots probed, the soft cap, the owed-spawn accumulator), each spawn's
-//! draws from the counter-based SplitMix64 stream keyed by (seed, slot, spawn count), and the
-//! per-petal update of `step.rs` (wind refresh, pose playback, tilt, landing, rest, fade).
+//! [`super::SPAWN_PROBE`] slots probed, the soft cap, the owed-spawn accumulator), each
+//! spawn's draws from the counter-based SplitMix64 stream keyed by (seed, slot, spawn
+//! count), and the per-petal update that `kernel/scalar.rs` specifies (wind refresh, pose
+//! playback, tilt, landing, rest, fade).
 
 use bytemuck::{Pod, Zeroable};
 

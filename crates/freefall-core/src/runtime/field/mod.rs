@@ -1,4 +1,12 @@
 //! [`PetalField`]: N petals, structure of arrays, updated once per frame in parallel.
+//!
+//! Every method of the field is in this module, and only this module sees its state, so
+//! the invariants between its arrays (one entry per slot, the emitters' contiguous slot
+//! ranges, a kick per thrown petal) are kept here: construction, stepping and spawning in
+//! this file; bursts and kicks (`burst`), emitter and slot control (`control`), read-only
+//! queries (`query`), the ground and colliders (`surroundings`), snapshots (`snapshot`) and
+//! the frame-time slicing (`clock`). A sub-step's per-petal update is the kernel's
+//! (`runtime::kernel`), which the field hands its slots in chunks.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
