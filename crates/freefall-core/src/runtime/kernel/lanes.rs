@@ -2,7 +2,7 @@
 //! petals at once, each as a named function with the exact contract the kernel relies on.
 //!
 //! A lane group is [`LANES`] petals, one [`Lanes`] register per quantity (glam's `Vec4`:
-//! SSE2 on x86-64, NEON on aarch64, plain arrays elsewhere; no `unsafe`). Everything that
+//! an SSE2 register on x86-64, a plain array where glam has no SIMD; no `unsafe`). Everything that
 //! assumes the width is here or spelled with [`LANES`], so a wider group is one change of
 //! this file and of the `Quad` layout.
 //!

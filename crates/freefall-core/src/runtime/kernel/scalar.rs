@@ -19,9 +19,10 @@
 //!   ([`contact::unsettle`]), else its rest clock runs and may start the fade.
 //! - **fading** ([`fade`]): kept out of colliders, its alpha ramped down, freed at the end.
 //!
-//! The fast kernel ([`super::fast`]) computes the same thing four petals at a time and calls
-//! the rare-path functions here ([`rest`], [`fade`], [`land_near`], [`time_out`],
-//! [`loop_clip`], [`hold_from`]) as they are; the tests hold the two to the same bits.
+//! The fast kernel ([`super::fast`]) computes the same thing a lane group at a time (the
+//! hold of [`hold_from`] and the pose of [`fall`] lane-wide, with the same formulas) and
+//! calls the rare-path functions here ([`rest`], [`fade`], [`land_near`], [`time_out`],
+//! [`loop_clip`]) as they are; the tests hold the two to the same bits.
 //!
 //! [`MotionLibrary::pose_lerp`]: crate::runtime::motion_library::MotionLibrary::pose_lerp
 
