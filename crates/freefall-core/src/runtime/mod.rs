@@ -25,6 +25,7 @@
 //!
 //! World frame everywhere: right-handed, y up; SI units (metres, seconds, m/s, radians).
 
+mod collider_handle;
 mod config;
 mod emitter;
 mod error;
@@ -37,6 +38,7 @@ mod petal_mesh;
 mod rng;
 mod synthesized;
 
+pub use collider_handle::ColliderHandle;
 pub use config::{FieldConfig, OrientationNoise, TimeStepping};
 pub use emitter::{EmitterArea, EmitterConfig};
 pub use error::RuntimeError;
@@ -50,7 +52,6 @@ pub use gpu_tables::{
     GPU_AREA_DISK,
 };
 pub use instance::{Instance, InstanceTransform};
-pub use kernel::world::ColliderHandle;
 pub use motion_library::{
     MotionLibrary, PetalKind, PetalKindId, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
 };

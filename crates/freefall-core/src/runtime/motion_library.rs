@@ -16,7 +16,6 @@
 use glam::{Quat, Vec3, Vec4};
 
 use super::error::RuntimeError;
-use super::kernel::lanes::{small_whole_to_u32, Lanes, LANES};
 use super::rng::SpawnRng;
 use crate::wind::Medium;
 
@@ -47,6 +46,16 @@ impl PoseSpan {
             rotation: Vec4::from(rotation),
             ..PoseSpan::default()
         }
+    }
+
+    /// The linear interpolations of offset and rotation at fraction `a` of the interval:
+    /// `start + delta · a` per lane (the rotation not yet unit).
+    #[inline(always)]
+    pub(crate) fn lerp(&self, a: f32) -> (Vec4, Vec4) {
+        (
+            self.offset + self.offset_delta * a,
+            self.rotation + self.rotation_delta * a,
+        )
     }
 
     /// Sets the deltas to the next sample `next`.
@@ -406,50 +415,11 @@ impl MotionLibrary {
         (p.truncate(), Quat::from_vec4(q))
     }
 
-    /// One petal's pose lookup in the kernels (the scalar kernel's; the fast one's is
-    /// [`MotionLibrary::pose_lerp4`]): the linear interpolations of offset and rotation at local time `t`
-    /// in [0, duration), the rotation not yet normalised (the kernel does that lane-wide).
-    /// The same lookup and the same bits as [`MotionLibrary::pose`]'s lerps, read from one
-    /// [`PoseSpan`].
-    #[inline]
-    pub(crate) fn pose_lerp(&self, clip: &Clip, t: f32) -> (Vec4, Vec4) {
-        let f = t * self.sample_rate;
-        // As in `pose`, through i32 (intervals < 2²⁶; f ≥ 0): a cheaper conversion on
-        // x86-64 than to u32, the same value.
-        let i = (f as i32).min(clip.intervals as i32 - 1);
-        let a = f - i as f32;
-        let span = &self.spans[(clip.first as i32 + i) as usize];
-        (
-            span.offset + span.offset_delta * a,
-            span.rotation + span.rotation_delta * a,
-        )
-    }
-
-    /// [`MotionLibrary::pose_lerp`] for a lane group, lane j playing `clips[j]` at local
-    /// time lane j of `t` (≥ 0): the interpolated offsets and rotations, bit for bit what
-    /// `pose_lerp` gives each lane. The index arithmetic runs lane-wide: the truncation and
-    /// the clamp to the last interval in f32 (exact: an index is below 2²³, see
-    /// [`MAX_MOTION_INTERVALS`]), the integer index read by `lanes::small_whole_to_u32`.
+    /// The record of sample `index` and the interval after it (the kernel's pose lookups
+    /// read these; `kernel::pose`).
     #[inline(always)]
-    pub(crate) fn pose_lerp4(
-        &self,
-        clips: &[&Clip; LANES],
-        t: Lanes,
-    ) -> ([Vec4; LANES], [Vec4; LANES]) {
-        let f = t * self.sample_rate;
-        let last = Lanes::from_array(clips.map(|c| c.last_interval));
-        let i = f.trunc().min(last);
-        let a = (f - i).to_array();
-        let index = small_whole_to_u32(i);
-        let lane = |j: usize| {
-            let span = &self.spans[(index[j] + clips[j].first) as usize];
-            (
-                span.offset + span.offset_delta * a[j],
-                span.rotation + span.rotation_delta * a[j],
-            )
-        };
-        let lanes: [(Vec4, Vec4); LANES] = std::array::from_fn(lane);
-        (lanes.map(|l| l.0), lanes.map(|l| l.1))
+    pub(crate) fn span(&self, index: usize) -> &PoseSpan {
+        &self.spans[index]
     }
 
     /// Checks every kind has at least one motion.
@@ -551,43 +521,6 @@ mod tests {
         );
     }
 
-    /// The kernel's interval records give the bits of the lerp between the two samples
-    /// (what it computed before they existed), at every clip's start, end and in between.
-    #[test]
-    fn four_lane_lookup_is_the_one_lane_lookup_to_the_bit() {
-        let lib = MotionLibrary::demo(4, 9);
-        let clips: Vec<&Clip> = lib.clips.iter().collect();
-        let mut k = 0u32;
-        for step in 0..2000 {
-            // Times across each clip, at its end and past it (a lane that is not airborne
-            // may be past its clip), and very large ones.
-            let ts = [0usize, 1, 2, 3].map(|j| {
-                k = k.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-                let clip = clips[(step + j) % clips.len()];
-                match k % 5 {
-                    0 => clip.duration * (k >> 8) as f32 / (1 << 24) as f32,
-                    1 => clip.duration,
-                    2 => clip.duration * (1.0 - f32::EPSILON),
-                    3 => clip.duration * 1.5,
-                    _ => 3.0e9,
-                }
-            });
-            let four = [0usize, 1, 2, 3].map(|j| clips[(step + j) % clips.len()]);
-            let (o, r) = lib.pose_lerp4(&four, Vec4::from_array(ts));
-            for j in 0..4 {
-                let (eo, er) = lib.pose_lerp(four[j], ts[j]);
-                assert_eq!(
-                    o[j].to_array().map(f32::to_bits),
-                    eo.to_array().map(f32::to_bits)
-                );
-                assert_eq!(
-                    r[j].to_array().map(f32::to_bits),
-                    er.to_array().map(f32::to_bits)
-                );
-            }
-        }
-    }
-
     #[test]
     fn a_motion_longer_than_the_clock_resolves_is_refused() {
         let mut lib = MotionLibrary::new(60.0).unwrap();
@@ -608,30 +541,8 @@ mod tests {
     }
 
     #[test]
-    fn span_lookup_is_the_sample_lerp_to_the_bit_and_the_samples_are_the_source() {
+    fn one_record_per_sample_and_the_samples_are_the_source() {
         let lib = MotionLibrary::demo(4, 9);
-        for clip in &lib.clips {
-            for k in 0..=400 {
-                let t =
-                    (clip.duration * k as f32 / 400.0).min(clip.duration * (1.0 - f32::EPSILON));
-                let f = t * lib.sample_rate;
-                let i = (f as u32).min(clip.intervals - 1);
-                let a = f - i as f32;
-                let (s0, s1) = (lib.sample(clip.first + i), lib.sample(clip.first + i + 1));
-                let o = |s: ([f32; 3], [f32; 4])| Vec3::from_array(s.0).extend(0.0);
-                let q = |s: ([f32; 3], [f32; 4])| Vec4::from_array(s.1);
-                let expect = (o(s0) + (o(s1) - o(s0)) * a, q(s0) + (q(s1) - q(s0)) * a);
-                let got = lib.pose_lerp(clip, t);
-                assert_eq!(
-                    got.0.to_array().map(f32::to_bits),
-                    expect.0.to_array().map(f32::to_bits)
-                );
-                assert_eq!(
-                    got.1.to_array().map(f32::to_bits),
-                    expect.1.to_array().map(f32::to_bits)
-                );
-            }
-        }
         // One 64-byte record per sample: intervals + 1 per clip.
         let samples: u32 = lib.clips.iter().map(|c| c.intervals + 1).sum();
         assert_eq!(lib.table_bytes(), samples as usize * 64);

@@ -7,10 +7,10 @@ use std::sync::Arc;
 
 use super::burst::Kick;
 use super::PetalField;
+use crate::runtime::collider_handle::ColliderHandle;
 use crate::runtime::error::RuntimeError;
 use crate::runtime::kernel::life::Life;
 use crate::runtime::kernel::state::WindHold;
-use crate::runtime::kernel::world::ColliderHandle;
 use crate::world::{Collider, Ground};
 
 impl PetalField {

@@ -16,7 +16,7 @@
 //!    holds, a lane group at a time, stored straight into the airborne petals' quads;
 //! 2. [`fall`], per quad with any airborne petal, all lanes at once whatever their phase
 //!    (the results are kept for the airborne lanes only): the wind carry and the motion
-//!    clock, the pose-table lookup (`MotionLibrary::pose_lerp4`), the world pose
+//!    clock, the pose-table lookup ([`super::pose::pose_lerp4`]), the world pose
 //!    ([`super::pose`]); then per airborne lane [`scalar::land_near`] for a petal low enough
 //!    to touch anything, the flight-time limit, and the instance write;
 //! 3. the resting and fading lanes of the same quad, a few per cent, one at a time through
@@ -38,7 +38,7 @@ use super::lanes::{
     LANES,
 };
 use super::life::Life;
-use super::pose::{world_position, world_rotation};
+use super::pose::{pose_lerp4, world_position, world_rotation};
 use super::scalar;
 use super::state::{Quad, WindHold};
 use super::tilt::gust_tilt4;
@@ -261,7 +261,7 @@ fn fall(
     advance_clock(step, q, &clips, airborne);
     // The pose-table lookup per lane (for a lane that is not airborne, its t may be past its
     // clip: the lookup clamps the index, and the result is dropped).
-    let ([o0, o1, o2, o3], [r0, r1, r2, r3]) = library.pose_lerp4(&clips, Lanes::from_array(q.t));
+    let ([o0, o1, o2, o3], [r0, r1, r2, r3]) = pose_lerp4(library, &clips, Lanes::from_array(q.t));
     let om = Mat4::from_cols(o0, o1, o2, o3).transpose();
     let yaw = (
         Lanes::from_array(q.yaw_sin_half),

@@ -11,7 +11,7 @@
 //! - **falling** ([`fall`]): the new sample, if any, becomes its hold (velocity and eq 5.11
 //!   tilt); the held wind carries its base, p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀))
 //!   (explicit in the wind, exact in the motion f); the motion clock runs at 1/√s and loops
-//!   ([`loop_clip`]); the pose is looked up ([`MotionLibrary::pose_lerp`]) and turned into
+//!   ([`loop_clip`]); the pose is looked up ([`pose_lerp`]) and turned into
 //!   the world pose ([`super::pose`]); a petal low enough to touch anything is handed to
 //!   [`contact::land`] ([`land_near`]), and a flight longer than `max_flight_time` starts
 //!   fading ([`time_out`]).
@@ -23,8 +23,6 @@
 //! hold of [`hold_from`] and the pose of [`fall`] lane-wide, with the same formulas) and
 //! calls the rare-path functions here ([`rest`], [`fade`], [`land_near`], [`time_out`],
 //! [`loop_clip`]) as they are; the tests hold the two to the same bits.
-//!
-//! [`MotionLibrary::pose_lerp`]: crate::runtime::motion_library::MotionLibrary::pose_lerp
 
 use std::sync::atomic::Ordering;
 
@@ -34,7 +32,7 @@ use super::contact;
 use super::fluid;
 use super::lanes::LANES;
 use super::life::Life;
-use super::pose::{world_position, world_rotation};
+use super::pose::{pose_lerp, world_position, world_rotation};
 use super::state::{Cursor, Placement, WindHold, HIDDEN};
 use super::tilt::gust_tilt;
 use super::{Chunk, SubStep};
@@ -150,7 +148,7 @@ fn fall(
     if cursor.t >= clip.duration {
         loop_clip(clip, cursor, placement);
     }
-    let (offset, rotation) = step.library.pose_lerp(clip, cursor.t);
+    let (offset, rotation) = pose_lerp(step.library, clip, cursor.t);
     let yaw = (placement.yaw_sin_half, placement.yaw_cos_half);
     let [ox, oy, oz, _] = offset.to_array();
     let position = world_position(placement.base.to_array(), [ox, oy, oz], cursor.size, yaw);

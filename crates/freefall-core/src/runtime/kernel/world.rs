@@ -7,14 +7,9 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
+use crate::runtime::collider_handle::ColliderHandle;
 use crate::runtime::error::RuntimeError;
 use crate::world::{Collider, FlatGround, Ground};
-
-/// Names a collider of a [`crate::runtime::PetalField`] (from
-/// [`crate::runtime::PetalField::add_collider`]) until it is
-/// removed. Handles are never reused within a field.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct ColliderHandle(u64);
 
 /// The ground and colliders of a field, with what the kernel reads of them every sub-step.
 pub(crate) struct Surroundings {
@@ -96,7 +91,7 @@ impl Surroundings {
 
     /// Adds `collider` (already validated) under a new handle.
     pub(crate) fn add(&mut self, collider: Collider) -> ColliderHandle {
-        let handle = ColliderHandle(self.next);
+        let handle = ColliderHandle::from_count(self.next);
         self.next += 1;
         self.colliders.push((handle, collider));
         self.colliders_changed();
