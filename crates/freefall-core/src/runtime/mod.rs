@@ -27,6 +27,7 @@
 //!
 //! World frame everywhere: right-handed, y up; SI units (metres, seconds, m/s, radians).
 
+mod collider_handle;
 mod config;
 mod emitter;
 mod error;
@@ -39,6 +40,7 @@ mod petal_mesh;
 mod rng;
 mod synthesized;
 
+pub use collider_handle::ColliderHandle;
 pub use config::{FieldConfig, OrientationNoise, TimeStepping};
 pub use emitter::{EmitterArea, EmitterConfig, EmitterSettings};
 pub use error::RuntimeError;
@@ -49,7 +51,6 @@ pub use field::query::{Petal, Phase};
 pub use field::{PetalField, MAX_TOTAL_BUDGET, SPAWN_PROBE};
 pub use ids::{EmitterId, PetalKindId, SlotId};
 pub use instance::{Instance, InstanceTransform};
-pub use kernel::world::ColliderHandle;
 pub use motion_library::{
     MotionClip, MotionLibrary, PetalKind, MAX_LIBRARY_SAMPLES, MAX_MOTION_INTERVALS,
 };

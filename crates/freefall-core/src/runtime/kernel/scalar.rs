@@ -11,7 +11,7 @@
 //! - **falling** ([`fall`]): the new sample, if any, becomes its hold (velocity and eq 5.11
 //!   tilt); the held wind carries its base, p₁ − p₀ = u(p₀, t₀) δt + (f(t₀ + δt) − f(t₀))
 //!   (explicit in the wind, exact in the motion f); the motion clock runs at 1/√s and loops
-//!   ([`loop_clip`]); the pose is looked up ([`MotionLibrary::pose_lerp`]) and turned into
+//!   ([`loop_clip`]); the pose is looked up ([`pose_lerp`]) and turned into
 //!   the world pose ([`super::pose`]); a petal low enough to touch anything is handed to
 //!   [`contact::land`] ([`land_near`]), and a flight longer than `max_flight_time` starts
 //!   fading ([`time_out`]).
@@ -19,11 +19,10 @@
 //!   ([`contact::unsettle`]), else its rest clock runs and may start the fade.
 //! - **fading** ([`fade`]): kept out of colliders, its alpha ramped down, freed at the end.
 //!
-//! The fast kernel ([`super::fast`]) computes the same thing four petals at a time and calls
-//! the rare-path functions here ([`rest`], [`fade`], [`land_near`], [`time_out`],
-//! [`loop_clip`], [`hold_from`]) as they are; the tests hold the two to the same bits.
-//!
-//! [`MotionLibrary::pose_lerp`]: crate::runtime::motion_library::MotionLibrary::pose_lerp
+//! The fast kernel ([`super::fast`]) computes the same thing a lane group at a time (the
+//! hold of [`hold_from`] and the pose of [`fall`] lane-wide, with the same formulas) and
+//! calls the rare-path functions here ([`rest`], [`fade`], [`land_near`], [`time_out`],
+//! [`loop_clip`]) as they are; the tests hold the two to the same bits.
 
 use std::sync::atomic::Ordering;
 
@@ -33,7 +32,7 @@ use super::contact;
 use super::fluid;
 use super::lanes::LANES;
 use super::life::Life;
-use super::pose::{world_position, world_rotation};
+use super::pose::{pose_lerp, world_position, world_rotation};
 use super::state::{Cursor, Placement, WindHold, HIDDEN};
 use super::tilt::gust_tilt;
 use super::{Chunk, SubStep};
@@ -149,7 +148,7 @@ fn fall(
     if cursor.t >= clip.duration {
         loop_clip(clip, cursor, placement);
     }
-    let (offset, rotation) = step.library.pose_lerp(clip, cursor.t);
+    let (offset, rotation) = pose_lerp(step.library, clip, cursor.t);
     let yaw = (placement.yaw_sin_half, placement.yaw_cos_half);
     let [ox, oy, oz, _] = offset.to_array();
     let position = world_position(placement.base.to_array(), [ox, oy, oz], cursor.size, yaw);
