@@ -15,6 +15,7 @@ use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::prelude::*;
 use freefall_bevy::freefall::core::synthesis::Preset;
 use freefall_bevy::freefall::core::wind::{GustConfig, WindFieldConfig};
+use freefall_bevy::freefall::prelude::PetalKindId;
 use freefall_bevy::{
     BurstPetals, FreefallPlugin, PetalCollider, PetalEmitter, PetalKindSpec, PetalRendering,
     PetalStorm, StormBuilder, StormError, Wind,
@@ -37,8 +38,8 @@ struct Orbit {
 /// The storm's petal kinds.
 #[derive(Resource)]
 struct Kinds {
-    petal: usize,
-    leaf: usize,
+    petal: PetalKindId,
+    leaf: PetalKindId,
 }
 
 fn storm() -> Result<(PetalStorm, Kinds), StormError> {

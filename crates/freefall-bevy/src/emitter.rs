@@ -6,6 +6,9 @@ use bevy::math::Vec3;
 use bevy::reflect::Reflect;
 use bevy::transform::components::Transform;
 use freefall::core::runtime::{EmitterArea, EmitterConfig, PetalKindId};
+use freefall::core::InvalidParameter;
+
+use crate::error::StormError;
 
 use crate::convert::to_ff;
 
@@ -66,7 +69,10 @@ pub struct PetalEmitter {
     /// Most petals of this emitter alive at once: its slots in the field (≥ 1).
     pub budget: usize,
     /// `(kind, weight)` pairs: each petal's kind is drawn with probability proportional to
-    /// its weight (kinds from [`crate::StormBuilder::add_kind`]).
+    /// its weight (kinds from [`crate::StormBuilder::add_kind`]). Not reflected: a kind id is
+    /// the core's type, which does not implement Bevy's `Reflect` (an inspector shows the
+    /// other fields).
+    #[reflect(ignore)]
     pub mix: Vec<(PetalKindId, f32)>,
     /// Relative size spread j: each petal's size factor is uniform in [1 − j, 1 + j].
     pub size_jitter: f32,
@@ -109,14 +115,21 @@ impl PetalEmitter {
     }
 
     /// The runtime's emitter config for an entity at `at` (world translation).
-    pub(crate) fn config_at(&self, at: Vec3) -> EmitterConfig {
-        // Built with `new` and then set, so fields the runtime adds later keep their defaults.
-        let kind = self.mix.first().map_or(0, |&(k, _)| k);
-        let mut config =
-            EmitterConfig::new(self.shape.area_at(at), self.spawn_rate, self.budget, kind);
-        config.mix = self.mix.clone();
-        config.size_jitter = self.size_jitter;
-        config.soft_cap = self.soft_cap;
-        config
+    ///
+    /// # Errors
+    /// [`StormError::InvalidParameter`] for an empty `mix`.
+    pub(crate) fn config_at(&self, at: Vec3) -> Result<EmitterConfig, StormError> {
+        let Some(&(kind, _)) = self.mix.first() else {
+            return Err(
+                InvalidParameter::new("mix", &self.mix, "at least one (kind, weight)").into(),
+            );
+        };
+        // Struct update from `new`, so fields the runtime adds later keep their defaults.
+        Ok(EmitterConfig {
+            mix: self.mix.clone(),
+            size_jitter: self.size_jitter,
+            soft_cap: self.soft_cap,
+            ..EmitterConfig::new(self.shape.area_at(at), self.spawn_rate, self.budget, kind)
+        })
     }
 }

@@ -9,8 +9,8 @@ use bevy::ecs::entity::Entity;
 use bevy::ecs::resource::Resource;
 use bevy::math::{Vec2, Vec3};
 use freefall::core::runtime::{
-    Burst, ColliderHandle, FieldConfig, MeshOutline, MotionLibrary, PetalField, PetalKindId, Phase,
-    Removal, SynthesizedFalls,
+    Burst, ColliderHandle, EmitterId, FieldConfig, MeshOutline, MotionLibrary, PetalField,
+    PetalKindId, Phase, Removal, SlotId, SynthesizedFalls,
 };
 use freefall::core::synthesis::{Preset, Synthesizer};
 use freefall::core::wind::WindSource;
@@ -254,7 +254,7 @@ pub struct PetalStorm {
     field: Option<PetalField>,
     wind: Arc<dyn WindSource>,
     ground: Arc<dyn Ground>,
-    emitters: HashMap<Entity, usize>,
+    emitters: HashMap<Entity, EmitterId>,
     colliders: HashMap<Entity, ColliderHandle>,
     errors: u64,
     /// Which slots were resting after the last step (to report new landings).
@@ -270,7 +270,7 @@ pub struct PetalStorm {
 #[derive(Clone)]
 pub struct StormSnapshot {
     field: PetalField,
-    emitters: HashMap<Entity, usize>,
+    emitters: HashMap<Entity, EmitterId>,
     colliders: HashMap<Entity, ColliderHandle>,
     resting: Vec<bool>,
 }
@@ -364,7 +364,7 @@ impl PetalStorm {
         (0..n).map(move |slot| {
             self.field
                 .as_ref()
-                .and_then(|f| f.phase(slot).ok())
+                .and_then(|f| f.phase(SlotId::new(slot)).ok())
                 .unwrap_or(Phase::Free)
         })
     }
@@ -396,7 +396,7 @@ impl PetalStorm {
         };
         Ok(field
             .nearest_airborne(to_ff(point), reach)?
-            .map(|(slot, p)| (slot, from_ff(p))))
+            .map(|(slot, p)| (slot.index(), from_ff(p))))
     }
 
     /// Every live petal within `radius` metres of `center` — falling, resting or fading — as
@@ -420,7 +420,7 @@ impl PetalStorm {
     }
 
     /// The emitter index of `entity` in the field (slot ranges, [`PetalField::emitter_slots`]).
-    pub fn emitter_index(&self, entity: Entity) -> Option<usize> {
+    pub fn emitter_index(&self, entity: Entity) -> Option<EmitterId> {
         self.emitters.get(&entity).copied()
     }
 
@@ -545,8 +545,8 @@ impl PetalStorm {
         entity: Entity,
         emitter: &PetalEmitter,
         at: Vec3,
-    ) -> Result<usize, StormError> {
-        let config = emitter.config_at(at);
+    ) -> Result<EmitterId, StormError> {
+        let config = emitter.config_at(at)?;
         let index = match (&mut self.field, self.motions.take()) {
             (Some(field), _) => field.add_emitter(config)?,
             (None, Some(motions)) => {
@@ -561,7 +561,7 @@ impl PetalStorm {
                             return Err(e.into());
                         }
                         self.field = Some(field);
-                        0
+                        EmitterId::new(0)
                     }
                     Err(e) => {
                         self.motions = Some(motions);
@@ -609,7 +609,7 @@ impl PetalStorm {
     /// Applies a changed emitter component: area, rate, soft cap, a larger budget.
     pub(crate) fn update_emitter(
         &mut self,
-        index: usize,
+        index: EmitterId,
         emitter: &PetalEmitter,
         at: Vec3,
     ) -> Result<(), StormError> {
@@ -627,7 +627,7 @@ impl PetalStorm {
     /// Moves an emitter's area only.
     pub(crate) fn move_emitter(
         &mut self,
-        index: usize,
+        index: EmitterId,
         shape: &EmitterShape,
         at: Vec3,
     ) -> Result<(), StormError> {
@@ -644,7 +644,7 @@ impl PetalStorm {
             field.remove_emitter(index)?;
             for later in self.emitters.values_mut() {
                 if *later > index {
-                    *later -= 1;
+                    *later = EmitterId::new(later.index() - 1);
                 }
             }
         }
@@ -688,7 +688,7 @@ impl PetalStorm {
     /// the storm does not have.
     pub fn kill(&mut self, slot: usize, removal: Removal) -> Result<bool, StormError> {
         let field = self.field.as_mut().ok_or(StormError::NoField)?;
-        Ok(field.kill(slot, removal)?)
+        Ok(field.kill(SlotId::new(slot), removal)?)
     }
 
     /// The storm's state now, to [`PetalStorm::restore`] later (rollback netcode, replays,
@@ -732,13 +732,13 @@ impl PetalStorm {
         // Capacity changes (emitters added or removed) renumber slots: start afresh then.
         if self.resting.len() != n {
             self.resting = (0..n)
-                .map(|s| field.phase(s) == Ok(Phase::Resting))
+                .map(|s| field.phase(SlotId::new(s)) == Ok(Phase::Resting))
                 .collect();
             return Vec::new();
         }
         let mut landed = Vec::new();
         for (slot, was) in self.resting.iter_mut().enumerate() {
-            let now = field.phase(slot) == Ok(Phase::Resting);
+            let now = field.phase(SlotId::new(slot)) == Ok(Phase::Resting);
             if now && !*was {
                 let p = field.instances()[slot].position;
                 let at = freefall::core::glam::Vec3::from_array(p);

@@ -11,6 +11,7 @@
 use bevy::prelude::*;
 use freefall_bevy::freefall::core::runtime::Phase;
 use freefall_bevy::freefall::core::synthesis::Preset;
+use freefall_bevy::freefall::prelude::{EmitterId, PetalKindId};
 use freefall_bevy::{
     BurstPetals, FreefallPlugin, KillPetal, PetalEmitter, PetalKindSpec, PetalRendering, PetalSlot,
     PetalStorm, StormBuilder, StormError, StormFailed,
@@ -82,7 +83,10 @@ fn a_custom_body_is_a_kind_and_bad_heights_are_refused() {
         release_height: 2.0,
         ..PetalKindSpec::new(preset, Color::WHITE)
     };
-    assert_eq!(builder.add_kind(&spec).expect("custom kind"), 0);
+    assert_eq!(
+        builder.add_kind(&spec).expect("custom kind"),
+        PetalKindId::new(0)
+    );
     let bad = PetalKindSpec {
         release_height: f32::NAN,
         ..spec.clone()
@@ -114,7 +118,7 @@ fn a_custom_body_is_a_kind_and_bad_heights_are_refused() {
 fn paused_time_stands_still_without_errors() {
     let mut app = simulation_app(storm(3));
     app.world_mut().spawn((
-        PetalEmitter::disk(1.0, 200.0, 500, 0),
+        PetalEmitter::disk(1.0, 200.0, 500, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     run(&mut app, 30);
@@ -136,7 +140,7 @@ fn bursts_and_kills_arrive_as_messages() {
     let tree = app
         .world_mut()
         .spawn((
-            PetalEmitter::disk(0.5, 0.0, 300, 0),
+            PetalEmitter::disk(0.5, 0.0, 300, PetalKindId::new(0)),
             Transform::from_xyz(0.0, 3.0, 0.0),
         ))
         .id();
@@ -144,7 +148,7 @@ fn bursts_and_kills_arrive_as_messages() {
     assert_eq!(storm_of(&app).alive(), 0);
     app.world_mut().write_message(BurstPetals {
         velocity: Vec3::new(0.0, 2.0, 0.0),
-        kind: Some(1),
+        kind: Some(PetalKindId::new(1)),
         ..BurstPetals::at(tree, Vec3::new(0.0, 3.0, 0.0), 120)
     });
     run(&mut app, 1);
@@ -179,12 +183,12 @@ fn an_emitter_follows_its_transform_and_several_emitters_share_the_field() {
     let moving = app
         .world_mut()
         .spawn((
-            PetalEmitter::disk(0.0, 0.0, 50, 0),
+            PetalEmitter::disk(0.0, 0.0, 50, PetalKindId::new(0)),
             Transform::from_xyz(0.0, 3.0, 0.0),
         ))
         .id();
     app.world_mut().spawn((
-        PetalEmitter::cuboid(Vec3::new(1.0, 0.5, 1.0), 100.0, 200, 1),
+        PetalEmitter::cuboid(Vec3::new(1.0, 0.5, 1.0), 100.0, 200, PetalKindId::new(1)),
         Transform::from_xyz(-5.0, 4.0, 0.0),
     ));
     run(&mut app, 2);
@@ -198,7 +202,7 @@ fn an_emitter_follows_its_transform_and_several_emitters_share_the_field() {
         .write_message(BurstPetals::at(moving, Vec3::new(7.0, 2.0, -3.0), 10));
     app.world_mut().entity_mut(moving).insert(PetalEmitter {
         spawn_rate: 600.0,
-        ..PetalEmitter::disk(0.0, 0.0, 50, 0)
+        ..PetalEmitter::disk(0.0, 0.0, 50, PetalKindId::new(0))
     });
     run(&mut app, 3);
     let storm = storm_of(&app);
@@ -248,7 +252,7 @@ fn without_a_storm_the_plugin_waits_and_old_messages_expire() {
     let tree = app
         .world_mut()
         .spawn((
-            PetalEmitter::disk(0.5, 0.0, 100, 0),
+            PetalEmitter::disk(0.5, 0.0, 100, PetalKindId::new(0)),
             Transform::from_xyz(0.0, 3.0, 0.0),
         ))
         .id();
@@ -288,7 +292,7 @@ fn an_emitter_spawned_on_a_cart_releases_from_its_first_frame() {
     let tree = app
         .world_mut()
         .spawn((
-            PetalEmitter::disk(0.0, 6000.0, 40, 0),
+            PetalEmitter::disk(0.0, 6000.0, 40, PetalKindId::new(0)),
             Transform::from_xyz(0.0, 2.5, 0.0),
             ChildOf(cart),
         ))
@@ -303,7 +307,7 @@ fn an_emitter_spawned_on_a_cart_releases_from_its_first_frame() {
     run(&mut app, 1);
     let storm = storm_of(&app);
     assert!(failures(&app).is_empty(), "{:?}", failures(&app));
-    assert_eq!(storm.emitter_index(tree), Some(0));
+    assert_eq!(storm.emitter_index(tree), Some(EmitterId::new(0)));
     assert_eq!(storm.capacity(), 40);
     assert_eq!(storm.collider_count(), 1);
     let collider = storm.field().expect("field").colliders()[0].1;

@@ -10,6 +10,7 @@ use freefall_bevy::freefall::core::glam as ff;
 use freefall_bevy::freefall::core::runtime::{Phase, Removal, RuntimeError};
 use freefall_bevy::freefall::core::synthesis::Preset;
 use freefall_bevy::freefall::core::world::{Collider, Ground, Heightfield, WorldError};
+use freefall_bevy::freefall::prelude::PetalKindId;
 use freefall_bevy::{
     PetalCollider, PetalEmitter, PetalGround, PetalKindSpec, PetalStorm, StormBuilder, StormError,
     Wind,
@@ -56,7 +57,7 @@ fn petals_land_on_a_raised_ground_at_its_height() {
         .expect("storm");
     let mut app = simulation_app(storm);
     app.world_mut().spawn((
-        PetalEmitter::disk(1.0, 300.0, 150, 0),
+        PetalEmitter::disk(1.0, 300.0, 150, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 4.0, 0.0),
     ));
     let mut lowest = f32::INFINITY;
@@ -84,7 +85,7 @@ fn petals_land_on_a_raised_ground_at_its_height() {
 fn petals_rest_on_a_moving_table_and_never_end_inside_it() {
     let mut app = simulation_app(builder().build().expect("storm"));
     app.world_mut().spawn((
-        PetalEmitter::disk(0.5, 300.0, 300, 0),
+        PetalEmitter::disk(0.5, 300.0, 300, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     // A table top 2 m × 2 m, 10 cm thick, its top at y = 1.05; turned a little about y.
@@ -199,10 +200,7 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
     ));
     assert!(matches!(
         builder().pickup_speed(Some(-1.0)).build(),
-        Err(StormError::Runtime(RuntimeError::InvalidParameter {
-            name: "pickup_speed",
-            ..
-        }))
+        Err(StormError::Runtime(RuntimeError::InvalidParameter(ref p))) if p.name == "pickup_speed"
     ));
 
     // A good hill; an emitter below it and a collider of radius 0 are refused every frame,
@@ -226,7 +224,7 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
     let below = app
         .world_mut()
         .spawn((
-            PetalEmitter::disk(0.2, 100.0, 50, 0),
+            PetalEmitter::disk(0.2, 100.0, 50, PetalKindId::new(0)),
             Transform::from_xyz(0.0, 1.0, 0.0),
         ))
         .id();
@@ -244,7 +242,7 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
     assert!(storm.field().is_none());
     assert!(storm.error_count() >= 5);
     app.world_mut().spawn((
-        PetalEmitter::disk(0.2, 100.0, 50, 0),
+        PetalEmitter::disk(0.2, 100.0, 50, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     for _ in 0..5 {
@@ -279,7 +277,7 @@ fn a_despawned_emitter_gives_its_slots_back_over_a_thousand_cycles() {
     let app_with_tree = || {
         let mut app = simulation_app(builder().build().expect("storm"));
         app.world_mut().spawn((
-            PetalEmitter::disk(1.0, 200.0, 150, 0),
+            PetalEmitter::disk(1.0, 200.0, 150, PetalKindId::new(0)),
             Transform::from_xyz(0.0, 4.0, 0.0),
         ));
         app.update();
@@ -290,7 +288,7 @@ fn a_despawned_emitter_gives_its_slots_back_over_a_thousand_cycles() {
         let cart = cycled
             .world_mut()
             .spawn((
-                PetalEmitter::disk(0.5, 600.0, 200, 0),
+                PetalEmitter::disk(0.5, 600.0, 200, PetalKindId::new(0)),
                 Transform::from_xyz(2.0, 3.0, 0.0),
             ))
             .id();
@@ -472,7 +470,7 @@ fn ground_queries_in_bevy_types_agree_with_freefall_and_with_resting_petals() {
     );
     let mut app = simulation_app(storm);
     app.world_mut().spawn((
-        PetalEmitter::disk(1.2, 300.0, 200, 0),
+        PetalEmitter::disk(1.2, 300.0, 200, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     for _ in 0..360 {
@@ -507,7 +505,7 @@ fn catches_in_one_frame_get_different_petals_and_resting_ones_are_found() {
     let storm = builder().build().expect("storm");
     let mut app = simulation_app(storm);
     app.world_mut().spawn((
-        PetalEmitter::disk(1.0, 30.0, 200, 0),
+        PetalEmitter::disk(1.0, 30.0, 200, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 4.0, 0.0),
     ));
     // 7 s at 30 petals a second: the first have landed, the last are still falling.
@@ -557,7 +555,7 @@ fn each_landing_is_reported_once_with_what_it_rests_on() {
     use freefall_bevy::{LandedOn, PetalLanded};
     let mut app = simulation_app(builder().build().expect("storm"));
     app.world_mut().spawn((
-        PetalEmitter::disk(1.5, 300.0, 300, 0),
+        PetalEmitter::disk(1.5, 300.0, 300, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     // A table top over half of the release area, its top at y = 1.05.
@@ -621,7 +619,7 @@ fn a_restored_snapshot_replays_bit_for_bit() {
         .expect("storm");
     let mut app = simulation_app(storm);
     app.world_mut().spawn((
-        PetalEmitter::disk(1.0, 200.0, 300, 0),
+        PetalEmitter::disk(1.0, 200.0, 300, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     app.world_mut().spawn((
@@ -678,7 +676,7 @@ fn local_wind_components_follow_their_entity_and_a_game_wind_blows() {
         .expect("storm");
     let mut app = simulation_app(storm);
     app.world_mut().spawn((
-        PetalEmitter::disk(0.5, 200.0, 200, 0),
+        PetalEmitter::disk(0.5, 200.0, 200, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     for _ in 0..120 {
@@ -759,7 +757,7 @@ fn a_wake_follows_its_moving_entity_and_a_bad_custom_wind_is_refused() {
     ));
     let mut app = simulation_app(builder().build().expect("storm"));
     app.world_mut().spawn((
-        PetalEmitter::disk(0.5, 50.0, 50, 0),
+        PetalEmitter::disk(0.5, 50.0, 50, PetalKindId::new(0)),
         Transform::from_xyz(0.0, 3.0, 0.0),
     ));
     let runner = app

@@ -7,6 +7,7 @@ use bevy::transform::helper::TransformHelper;
 use freefall_bevy::freefall::core::body::{Body, Fluid, Shape};
 use freefall_bevy::freefall::core::runtime::Removal;
 use freefall_bevy::freefall::core::synthesis::Preset;
+use freefall_bevy::freefall::prelude::PetalKindId;
 use freefall_bevy::{
     BurstPetals, EmitterShape, LocalWindSource, PetalCollider, PetalEmitter, PetalGround,
     PetalKindSpec, PetalStorm, StormBuilder, Wind,
@@ -188,7 +189,11 @@ fn spawn_scene(
     // Sakura mostly, some leaves and camellia petals, from a crown a metre across.
     let tree = commands
         .spawn((
-            PetalEmitter::disk(0.9, 60.0, 2500, 0).with_mix(vec![(0, 4.0), (1, 1.0), (2, 1.0)]),
+            PetalEmitter::disk(0.9, 60.0, 2500, PetalKindId::new(0)).with_mix(vec![
+                (PetalKindId::new(0), 4.0),
+                (PetalKindId::new(1), 1.0),
+                (PetalKindId::new(2), 1.0),
+            ]),
             Transform::from_xyz(0.0, CROWN, 0.0),
             ChildOf(cart),
         ))

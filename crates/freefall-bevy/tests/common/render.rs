@@ -6,6 +6,7 @@
 //! Included with `#[path]` by the binaries that render (not by `mod common`, whose other
 //! users have no renderer).
 
+use freefall_bevy::freefall::prelude::PetalKindId;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -138,8 +139,8 @@ pub fn render_app_with(plugin: FreefallPlugin, storm: PetalStorm) -> (App, Handl
     world.spawn((Mesh3d(ground), MeshMaterial3d(grass)));
     let tree = world
         .spawn((
-            freefall_bevy::PetalEmitter::disk(1.2, 500.0, 1500, 0)
-                .with_mix(vec![(0, 3.0), (1, 1.0)]),
+            freefall_bevy::PetalEmitter::disk(1.2, 500.0, 1500, PetalKindId::new(0))
+                .with_mix(vec![(PetalKindId::new(0), 3.0), (PetalKindId::new(1), 1.0)]),
             Transform::from_xyz(-1.0, 3.0, 0.0),
         ))
         .id();

@@ -33,8 +33,8 @@ index_id!(
     /// [`super::MotionLibrary::kinds`]. Ids come from the library
     /// ([`super::MotionLibrary::add_kind`], [`super::MotionLibrary::add_synthesized`], or
     /// [`super::MotionLibrary::DEMO_PETAL`] and [`super::MotionLibrary::DEMO_CONFETTI`] for
-    /// the demo library), never from a bare number, so a budget or a slot cannot stand in
-    /// for one.
+    /// the demo library) or, for kinds kept by position, [`PetalKindId::new`]; a budget or a
+    /// slot cannot stand in for one.
     ///
     /// ```
     /// use freefall_core::runtime::MotionLibrary;
@@ -64,9 +64,11 @@ index_id!(
 );
 
 impl PetalKindId {
-    /// The kind at `index` of a library's kinds; the library hands ids out, so this stays
-    /// inside the crate.
-    pub(crate) const fn new(index: usize) -> Self {
+    /// The kind at `index` of a library's kinds (the `index`-th added), for code that
+    /// keeps kinds by position, e.g. a scene file. The library and the field check the id
+    /// where it is used ([`super::RuntimeError::UnknownKind`] past the last kind); keeping
+    /// the id `add_kind` returned is the usual way.
+    pub const fn new(index: usize) -> Self {
         PetalKindId(index)
     }
 }
