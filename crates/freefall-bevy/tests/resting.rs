@@ -1,4 +1,4 @@
-//! Petals resting on the ground, seen from close by (issue 30): drawn whole, in both rendering
+//! Petals resting on the ground, seen from close by: drawn whole, in both rendering
 //! modes, at the runtime's pose with no lift of the plugin's own. The library's cupped mesh
 //! used to dip below its centre, which lies on the surface, so a resting petal's middle sank
 //! into the ground and a close-up showed hollow rings. The frame is compared with

@@ -269,7 +269,7 @@ fn a_bad_heightfield_or_collider_is_the_plugins_error() {
     );
 }
 
-/// Issue 30: a despawned emitter leaked its slots (its spawn rate was only set to 0). A
+/// A despawned emitter gives its slots back (setting its spawn rate to 0 would leak them). A
 /// thousand spawn/despawn cycles of a second emitter leave the storm at its first capacity,
 /// and the first emitter's petals exactly as in an app that never had the second one.
 #[test]
@@ -497,7 +497,7 @@ fn ground_queries_in_bevy_types_agree_with_freefall_and_with_resting_petals() {
     assert_eq!(storm.error_count(), 0);
 }
 
-/// Issue 30 item 7: two catches in one frame never get the same petal when they remove it
+/// Two catches in one frame never get the same petal when they remove it
 /// with `PetalStorm::kill` (a `KillPetal` message is applied later in the frame, so the
 /// nearest airborne petal came back twice), and `petals_within` finds resting petals too.
 #[test]
@@ -548,7 +548,7 @@ fn catches_in_one_frame_get_different_petals_and_resting_ones_are_found() {
     assert_eq!(storm.petals_within(centre, -1.0).count(), 0);
 }
 
-/// Issue 30 item 7: a `PetalLanded` message for each petal that comes to rest, once, naming
+/// A `PetalLanded` message for each petal that comes to rest, once, naming
 /// the collider or the ground it rests on.
 #[test]
 fn each_landing_is_reported_once_with_what_it_rests_on() {
@@ -605,7 +605,7 @@ fn each_landing_is_reported_once_with_what_it_rests_on() {
     );
 }
 
-/// Issue 30 item 5: a storm put back to its snapshot replays the same petals bit for bit, a
+/// A storm put back to its snapshot replays the same petals bit for bit, a
 /// moving table and gusty wind included, and the plugin carries on from there.
 #[test]
 fn a_restored_snapshot_replays_bit_for_bit() {
@@ -646,7 +646,7 @@ fn a_restored_snapshot_replays_bit_for_bit() {
     assert_eq!(storm_of(&app).error_count(), 0);
 }
 
-/// Issue 30 item 4: a local wind source is a component that follows its entity, a game's
+/// A local wind source is a component that follows its entity, a game's
 /// own `WindSource` is a `Wind`, and despawning the source's entity takes its wind away.
 #[test]
 fn local_wind_components_follow_their_entity_and_a_game_wind_blows() {

@@ -94,7 +94,7 @@ struct EmitterRun {
     alive: atomic<u32>,
 };
 
-// Per-petal state, 64 bytes: Placement, WindHold and Cursor of state.rs.
+// Per-petal state, 64 bytes: Placement, WindHold and Cursor of the core's runtime/kernel/state.rs.
 struct Petal {
     base: vec3<f32>,
     timer: f32,

@@ -306,8 +306,8 @@ pub(crate) fn check_soft_cap(
 mod tests {
     use super::*;
 
-    /// Issue 29 item 13: weights near f32::MAX overflowed the f32 sum and were refused as
-    /// "must not all be 0"; they are relative weights, summed in f64, and split the draws.
+    /// Weights near f32::MAX would overflow an f32 sum (and be refused as "must not all be
+    /// 0"); they are relative weights, summed in f64, and split the draws.
     #[test]
     fn huge_weights_are_relative_weights() {
         let library = MotionLibrary::demo(2, 1);

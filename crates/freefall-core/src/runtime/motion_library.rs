@@ -499,7 +499,7 @@ mod tests {
 
     #[test]
     fn a_sample_rate_too_low_to_hold_a_motion_is_refused() {
-        // Issue 29 item 20: 1e-45 Hz was accepted, though no motion could ever fit.
+        // 1e-45 Hz is refused: no motion could ever fit.
         for hz in [1e-45, 0.5, 0.0, -1.0, f32::NAN, 10_001.0] {
             assert!(MotionLibrary::new(hz).is_err(), "{hz}");
         }
@@ -546,8 +546,8 @@ mod tests {
         ));
     }
 
-    /// Issue 17 item 7: sizes past the limits are errors before anything is allocated
-    /// (a motion of u32::MAX samples, a field of billions of petals used to abort).
+    /// Sizes past the limits are errors before anything is allocated (a motion of
+    /// u32::MAX samples or a field of billions of petals would abort the process).
     #[test]
     fn oversized_libraries_and_fields_are_errors() {
         let mut lib = MotionLibrary::new(10_000.0).unwrap();

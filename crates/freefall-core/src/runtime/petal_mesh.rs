@@ -8,10 +8,10 @@
 //!
 //! The cup's lowest point, its centre, is [`REST_CLEARANCE`] above the rest frame's origin,
 //! and the rest of the sheet rises from there. A petal lies at rest with its origin on the
-//! surface and its +y along the surface's normal (`docs/physics.md#ground`), as a cupped
-//! petal lies on its convex side touching at its middle: so the whole sheet stays above the
-//! ground, a hill or a table top in every renderer that draws this mesh at the runtime's
-//! pose, with no lift of its own. (The mesh used to be centred on its mean height, and the
+//! surface and its +y along the surface's normal (`docs/physics.md#ground-and-colliders`),
+//! as a cupped petal lies on its convex side touching at its middle: so the whole sheet
+//! stays above the ground, a hill or a table top in every renderer that draws this mesh at
+//! the runtime's pose, with no lift of its own. (The mesh used to be centred on its mean height, and the
 //! middle of a resting petal sank 0.0225 lengths into what it lay on: a 4 cm petal showed as
 //! a hollow ring.) The sheet's centroid is about 0.03 lengths above the origin (0.4 mm for a
 //! 1.3 cm petal), which does not show on a petal in the air.

@@ -185,7 +185,7 @@ mod tests {
         assert_eq!(lib.kinds()[coin.index()].medium, Medium::Water);
     }
 
-    /// Issue 29 item 9: `seed: u64::MAX, count: 2` overflowed `seed + k` (a panic in debug).
+    /// `seed: u64::MAX, count: 2` must not overflow `seed + k` (a panic in debug).
     #[test]
     fn the_last_seed_wraps_to_the_first() {
         let (infos, frames) = tiny_set();

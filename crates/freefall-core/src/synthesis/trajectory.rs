@@ -265,8 +265,8 @@ mod tests {
         assert!(line().sample_at_fps(f32::NAN).is_err());
     }
 
-    /// Issue 17 item 4: rates past the bound are errors (1e9 allocated 150 GB, 3e38 wrapped
-    /// the frame count), and sample times strictly increase at the highest rate.
+    /// Rates past the bound are errors (1e9 would allocate 150 GB, 3e38 wrap the frame
+    /// count), and sample times strictly increase at the highest rate.
     #[test]
     fn sample_rates_are_bounded_and_times_increase() {
         let fall = line();

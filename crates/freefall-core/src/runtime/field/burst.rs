@@ -218,7 +218,7 @@ mod extent_tests {
 
     #[test]
     fn a_burst_over_a_box_beyond_the_world_extent_is_refused() {
-        // Issue 29 item 7: a burst over a ±3e38 box validated, then half its petals were
+        // A burst over a ±3e38 box must not validate: then half its petals were
         // non-finite (max - min overflows to infinity).
         let area = EmitterArea::Disk {
             center: Vec3::new(0.0, 3.0, 0.0),

@@ -266,7 +266,7 @@ mod tests {
         PetalField::new(cfg, MotionLibrary::demo(4, 2)).unwrap()
     }
 
-    /// Issue 30: a despawned emitter used to keep its slots (its spawn rate was set to 0).
+    /// A removed emitter gives its slots back (setting its rate to 0 would keep them).
     /// A thousand add/step/remove cycles leave the field at its first capacity, its arrays
     /// at the allocation of the first cycle, and the first emitter's petals exactly as in a
     /// field that never had the extra emitter.
