@@ -43,7 +43,7 @@ use super::terrain::Terrain;
 use glam::{Vec3, Vec4};
 
 /// The wind at one point (total velocity and gust), shared with the runtime.
-use super::source::WindSample;
+use super::wind_sample::WindSample;
 
 /// The fastest wind any source here is built for, m/s: the mean wind of a [`WindField`] and
 /// the peak speed of a local source ([`super::RadialBlast`], [`super::DustDevil`],

@@ -2,7 +2,8 @@
 //! every frame.
 
 use super::field::WindField;
-use super::source::{WindSample, WindSource};
+use super::source::WindSource;
+use super::wind_sample::WindSample;
 use glam::Vec3;
 
 impl WindSource for WindField {

@@ -56,7 +56,8 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Exp};
 
 use super::error::{finite, positive, WindError};
-use super::source::{WindSample, WindSource};
+use super::source::WindSource;
+use super::wind_sample::WindSample;
 
 /// Factors a gust or calm state applies to the inner wind.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -21,7 +21,8 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use super::error::{finite, positive, WindError};
-use super::source::{WindSample, WindSource};
+use super::source::WindSource;
+use super::wind_sample::WindSample;
 use super::MAX_WIND_SPEED;
 use crate::world::{within_extent, MAX_EXTENT};
 use crate::InvalidParameter;

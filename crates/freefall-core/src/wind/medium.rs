@@ -9,7 +9,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use super::source::{StillAir, WindSample, WindSource};
+use super::source::{StillAir, WindSource};
+use super::wind_sample::WindSample;
 use crate::body::Fluid;
 
 /// The kind of fluid a wind source blows in.

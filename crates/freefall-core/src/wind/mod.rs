@@ -61,6 +61,7 @@ mod sample;
 mod source;
 mod spectrum;
 mod terrain;
+mod wind_sample;
 
 #[cfg(test)]
 mod psd_fit;
@@ -83,6 +84,7 @@ pub use local::{
 pub use medium::{FluidWind, Medium};
 pub use profile::{LogProfile, COMPONENT_RATIOS, KARMAN, KOLMOGOROV_C_U};
 pub use sample::PeriodicGrid;
-pub use source::{SineGusts, StillAir, UniformWind, WindSample, WindSource};
+pub use source::{SineGusts, StillAir, UniformWind, WindSource};
 pub use spectrum::{marginal_factor, InverseRealFft, SpectralSynthesis, KOLMOGOROV_BETA};
 pub use terrain::Terrain;
+pub use wind_sample::WindSample;

@@ -10,16 +10,7 @@
 use glam::Vec3;
 
 use super::description::WindDescription;
-
-/// Wind at one point.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WindSample {
-    /// Total wind velocity, m/s, world frame (y up).
-    pub velocity: Vec3,
-    /// The fluctuating (turbulent) part of `velocity`, i.e. velocity minus the mean wind at
-    /// that height, m/s. Drives the orientation noise (thesis eq 5.11).
-    pub gust: Vec3,
-}
+use super::wind_sample::WindSample;
 
 /// A wind field the runtime can sample. Implementations must be pure functions of
 /// (position, time): the runtime samples in parallel chunks whose boundaries depend on the
