@@ -328,9 +328,10 @@ impl PetalStorm {
     /// let at: Vec3 = at.to_bevy();
     /// assert!(at.distance(hand) <= 5.0);
     /// // The same petal as the plugin's own (Bevy-typed) accessor reports it.
-    /// assert_eq!(storm.positions().nth(slot), Some(at));
+    /// // (The core names slots with `SlotId`; the plugin's accessors index by its `index()`.)
+    /// assert_eq!(storm.positions().nth(slot.index()), Some(at));
     /// // Without the helpers: through arrays.
-    /// let pose = field.instances()[slot].to_transform();
+    /// let pose = field.instances()[slot.index()].to_transform();
     /// assert_eq!(Vec3::from_array(pose.translation.to_array()), at);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
