@@ -53,7 +53,7 @@ fuzz_target!(|data: &[u8]| {
         center: Vec3::new(0.0, 1.5, 0.0),
         radius: 0.5,
     };
-    let config = FieldConfig::new(7, vec![EmitterConfig::new(area, 20.0, petals, 0)]);
+    let config = FieldConfig::new(7, vec![EmitterConfig::new(area, 20.0, petals, MotionLibrary::DEMO_PETAL)]);
     let Ok(mut field) = PetalField::new(config, MotionLibrary::demo(1, 1)) else {
         return;
     };

@@ -69,7 +69,10 @@ fuzz_target!(|data: &[u8]| {
         velocity: Vec3::new(1.0, 0.0, 0.5),
     });
     if let Ok(b) = blast {
-        b.trigger(trigger);
+        // A NaN trigger time is refused and leaves the blast untriggered.
+        if b.trigger(trigger).is_err() {
+            assert!(trigger.is_nan());
+        }
         wind = wind.with(b);
     }
     if let Ok(d) = devil {
