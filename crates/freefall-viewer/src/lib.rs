@@ -13,7 +13,7 @@
 //! * [`scene_renderer`] and the WGSL in `src/shaders/` ([`shaders`]): sky, ground, petals,
 //!   line overlays; MSAA 4× where the adapter supports it (none on a software adapter),
 //!   depth buffer.
-//! * [`gpu_update`] and `src/shaders/update.wgsl`: the same runtime as a WGSL compute pass
+//! * [`gpu_update`] and `freefall-gpu`'s `update.wgsl`: the same runtime as a WGSL compute pass
 //!   that writes the instance buffer the draw reads (`--update gpu`; the default on a real
 //!   GPU, the CPU path on software adapters such as lavapipe), checked slot by slot against
 //!   the CPU runtime in `tests/gpu/gpu_update.rs`.
