@@ -84,7 +84,7 @@ impl GpuTables {
             .filter_map(|id| field.emitter_settings(id).ok())
             .map(|e| {
                 let mix_first = mix.len() as u32;
-                mix.extend(e.kind_mix.iter().map(|&(cumulative, kind)| GpuMixEntry {
+                mix.extend(e.kind_mix.iter().map(|&(kind, cumulative)| GpuMixEntry {
                     cumulative,
                     kind: kind.index() as u32,
                     pad: [0; 2],

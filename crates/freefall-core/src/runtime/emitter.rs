@@ -170,9 +170,10 @@ pub struct EmitterSettings {
     pub slots: std::ops::Range<usize>,
     /// Most petals alive at once, if capped below its budget.
     pub soft_cap: Option<usize>,
-    /// The kind mix as `(cumulative share, kind)`, shares rising to exactly `f32::INFINITY`
-    /// in the last entry: a uniform draw `u` in [0, 1) picks the first entry with `u < share`.
-    pub kind_mix: Vec<(f32, PetalKindId)>,
+    /// The kind mix as `(kind, cumulative share)`, in [`EmitterConfig::mix`]'s order, the
+    /// shares rising to exactly `f32::INFINITY` in the last entry: a uniform draw `u` in
+    /// [0, 1) picks the first entry with `u < share`.
+    pub kind_mix: Vec<(PetalKindId, f32)>,
 }
 
 /// Run-time state of an emitter: its slice of the petal arrays and its spawn clock.
@@ -272,7 +273,11 @@ impl EmitterState {
             size_jitter: self.size_jitter,
             slots: self.start as usize..(self.start + self.count) as usize,
             soft_cap: self.soft_cap.map(|c| c as usize),
-            kind_mix: self.mix.clone(),
+            kind_mix: self
+                .mix
+                .iter()
+                .map(|&(share, kind)| (kind, share))
+                .collect(),
         }
     }
 
