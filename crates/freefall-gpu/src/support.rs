@@ -59,7 +59,11 @@ pub enum Unsupported {
 /// # Ok::<(), freefall_core::runtime::RuntimeError>(())
 /// ```
 pub fn unsupported(field: &PetalField) -> Option<Unsupported> {
-    if GpuWind::of(field.wind().as_ref()).is_none() {
+    let sampled = field
+        .wind()
+        .describe()
+        .is_some_and(|d| GpuWind::is_sampled(&d));
+    if !sampled {
         Some(Unsupported::Wind)
     } else if let Some(what) = unsupported_world(field) {
         Some(Unsupported::World(what))

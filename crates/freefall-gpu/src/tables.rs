@@ -78,6 +78,36 @@ impl GpuTables {
                 tint: k.tint,
             })
             .collect();
+        let (emitters, mix) = GpuTables::emitter_records(field);
+        let c = field.config();
+        let key = field.spawn_seed_key();
+        let params = GpuFieldParams {
+            seed_key: [key as u32, (key >> 32) as u32],
+            capacity: field.capacity() as u32,
+            emitter_count: emitters.len() as u32,
+            rest_duration: c.rest_duration,
+            fade_duration: c.fade_duration,
+            max_flight_time: c.max_flight_time,
+            sample_rate: lib.sample_rate(),
+            noise_max_angle: c.orientation_noise.max_angle,
+            noise_reference_speed: c.orientation_noise.reference_speed,
+            wind_refresh_interval: c.wind_refresh_interval,
+            count_alive: emitters.iter().any(|e| e.soft_cap > 0) as u32,
+        };
+        GpuTables {
+            field: params,
+            poses,
+            clips,
+            kinds,
+            emitters,
+            mix,
+            wind: GpuWind::of(field.wind().as_ref()),
+        }
+    }
+    /// The emitters' records and their concatenated kind mixes as they stand: what a backend
+    /// uploads again after changing a spawn rate, an area or a soft cap, without rebuilding
+    /// the pose table.
+    pub fn emitter_records(field: &PetalField) -> (Vec<GpuEmitter>, Vec<GpuMixEntry>) {
         let mut mix = Vec::new();
         let emitters = field
             .emitter_ids()
@@ -115,30 +145,7 @@ impl GpuTables {
                 }
             })
             .collect::<Vec<_>>();
-        let c = field.config();
-        let key = field.spawn_seed_key();
-        let params = GpuFieldParams {
-            seed_key: [key as u32, (key >> 32) as u32],
-            capacity: field.capacity() as u32,
-            emitter_count: emitters.len() as u32,
-            rest_duration: c.rest_duration,
-            fade_duration: c.fade_duration,
-            max_flight_time: c.max_flight_time,
-            sample_rate: lib.sample_rate(),
-            noise_max_angle: c.orientation_noise.max_angle,
-            noise_reference_speed: c.orientation_noise.reference_speed,
-            wind_refresh_interval: c.wind_refresh_interval,
-            count_alive: emitters.iter().any(|e| e.soft_cap > 0) as u32,
-        };
-        GpuTables {
-            field: params,
-            poses,
-            clips,
-            kinds,
-            emitters,
-            mix,
-            wind: GpuWind::of(field.wind().as_ref()),
-        }
+        (emitters, mix)
     }
 }
 
@@ -194,6 +201,11 @@ mod tests {
         assert_eq!(t.field.count_alive, 1);
         let key = f.spawn_seed_key();
         assert_eq!(t.field.seed_key, [key as u32, (key >> 32) as u32]);
+        // The emitters alone, as a backend re-uploads them, are the tables' own.
+        assert_eq!(
+            GpuTables::emitter_records(&f),
+            (t.emitters.clone(), t.mix.clone())
+        );
         // Changes made after creation are what the tables show.
         f.set_spawn_rate(EmitterId::new(0), 7.5).unwrap();
         assert_eq!(GpuTables::new(&f).emitters[0].spawn_rate, 7.5);

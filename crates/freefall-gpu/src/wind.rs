@@ -76,9 +76,17 @@ impl GpuWind {
             cells_per_second: 0.0,
         }
     }
-}
 
-impl GpuWind {
+    /// Whether the shader samples the described wind: the models
+    /// [`GpuWind::from_description`] turns into records, decided without building them (a
+    /// spectral field's nodes are megabytes).
+    pub fn is_sampled(description: &WindDescription<'_>) -> bool {
+        matches!(
+            description,
+            WindDescription::Still | WindDescription::Uniform { .. } | WindDescription::Spectral(_)
+        )
+    }
+
     /// The shader's records of a described wind, or `None` for a description the shader
     /// does not sample (a model added to [`WindDescription`] after this crate).
     pub fn from_description(description: &WindDescription<'_>) -> Option<GpuWind> {
@@ -221,5 +229,19 @@ mod tests {
         };
         assert_eq!(GpuWind::of(&gusts), None);
         assert_eq!(std::mem::size_of::<GpuWindParams>(), 80);
+        // `is_sampled` answers as `from_description` does, without building records.
+        let field = WindField::generate(&WindFieldConfig {
+            size: 8,
+            ..WindFieldConfig::default()
+        })
+        .unwrap();
+        for d in [
+            WindDescription::Still,
+            WindDescription::Uniform { velocity: Vec3::X },
+            WindDescription::Spectral(&field),
+        ] {
+            assert!(GpuWind::is_sampled(&d));
+            assert!(GpuWind::from_description(&d).is_some());
+        }
     }
 }

@@ -532,8 +532,8 @@ impl GpuUpdate {
         rate: f32,
     ) -> Result<(), GpuUpdateError> {
         self.field.set_spawn_rate(emitter, rate)?;
-        let tables = GpuTables::new(&self.field);
-        queue.write_buffer(&self.emitters, 0, bytemuck::cast_slice(&tables.emitters));
+        let (emitters, _) = GpuTables::emitter_records(&self.field);
+        queue.write_buffer(&self.emitters, 0, bytemuck::cast_slice(&emitters));
         Ok(())
     }
 
