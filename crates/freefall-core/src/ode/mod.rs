@@ -28,6 +28,22 @@ mod belmonte;
 mod tanabe_kaneko;
 
 pub use apw::{Apw, ApwCoefficients};
+
+/// The APW model at `inertia`, released at rest 0.3 rad from horizontal and run for 400 of
+/// its time units (RK4, dt = 0.005): its samples at the half-way point and at the end, the
+/// settled stretch over which the synthesis's model tables (glide angles, descent speeds)
+/// were measured and their tests measure again.
+#[cfg(test)]
+pub(crate) fn apw_settled_span(inertia: f64) -> (PlanarSample, PlanarSample) {
+    let s = simulate(
+        &Apw::new(inertia).unwrap(),
+        PlanarState::at_rest(0.3),
+        0.005,
+        400.0,
+    )
+    .unwrap();
+    (s[s.len() / 2], s[s.len() - 1])
+}
 pub use belmonte::Belmonte;
 pub use tanabe_kaneko::TanabeKaneko;
 

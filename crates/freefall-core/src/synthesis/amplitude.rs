@@ -419,16 +419,8 @@ mod tests {
 
     #[test]
     fn apw_tumbling_glide_table_is_what_the_model_does() {
-        use crate::ode::{simulate, Apw, PlanarState};
         for (inertia, glide) in [APW_TUMBLING_GLIDE[0], APW_TUMBLING_GLIDE[3]] {
-            let s = simulate(
-                &Apw::new(inertia).unwrap(),
-                PlanarState::at_rest(0.3),
-                0.005,
-                400.0,
-            )
-            .unwrap();
-            let (a, b) = (&s[s.len() / 2], &s[s.len() - 1]);
+            let (a, b) = crate::ode::apw_settled_span(inertia);
             let measured = ((b.x - a.x) / (b.y - a.y)).abs().atan().to_degrees();
             assert_close!(measured, glide, abs = 0.3, "I* = {inertia}");
         }

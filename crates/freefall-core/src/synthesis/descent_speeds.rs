@@ -100,19 +100,12 @@ pub(crate) fn piece_descent_speeds(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ode::{simulate, Apw, PlanarState};
+    use crate::ode::Apw;
     use crate::test_support::assert_close;
 
     /// Mean descent speed over U of the APW model at `inertia`, measured as the tables say.
     fn apw_descent(inertia: f64) -> f64 {
-        let s = simulate(
-            &Apw::new(inertia).unwrap(),
-            PlanarState::at_rest(0.3),
-            0.005,
-            400.0,
-        )
-        .unwrap();
-        let (a, b) = (&s[s.len() / 2], &s[s.len() - 1]);
+        let (a, b) = crate::ode::apw_settled_span(inertia);
         -(b.y - a.y) / (b.t - a.t) / std::f64::consts::SQRT_2
     }
 
