@@ -182,12 +182,7 @@ fn a_scripted_garden_session_shakes_blows_catches_pauses_and_rests_on_the_hills(
     // Let the petals settle, then look closely at the table and the hills behind it.
     play(&mut app, 150);
     let storm = storm_of(&app);
-    let resting: Vec<Vec3> = storm
-        .phases()
-        .zip(storm.positions())
-        .filter(|(phase, _)| *phase == Phase::Resting)
-        .map(|(_, p)| p)
-        .collect();
+    let resting = common::resting_positions(storm);
     let top = game::TABLE_TOP + Vec3::Y * game::TABLE_HALF.y;
     let on_table = resting
         .iter()

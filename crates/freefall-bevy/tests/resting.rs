@@ -10,7 +10,6 @@
 use std::path::PathBuf;
 
 use bevy::prelude::*;
-use freefall_bevy::freefall::core::runtime::Phase;
 use freefall_bevy::{FreefallPlugin, PetalRendering, PetalStorm};
 
 // The shared frame clock; its simulation-only app is not used here.
@@ -39,12 +38,7 @@ fn close_up(rendering: PetalRendering) -> image::RgbaImage {
         app.update();
     }
     let storm = app.world().resource::<PetalStorm>();
-    let resting: Vec<Vec3> = storm
-        .phases()
-        .zip(storm.positions())
-        .filter(|(phase, _)| *phase == Phase::Resting)
-        .map(|(_, p)| p)
-        .collect();
+    let resting = common::resting_positions(storm);
     assert!(resting.len() > 50, "{} petals resting", resting.len());
     // The median resting petal in x and z: the middle of the carpet.
     let median = |f: fn(&Vec3) -> f32| {

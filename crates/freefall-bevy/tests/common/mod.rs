@@ -4,6 +4,7 @@ use std::time::Duration;
 
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
+use freefall_bevy::freefall::core::runtime::Phase;
 use freefall_bevy::{FreefallPlugin, PetalStorm, StormFailed};
 
 /// The fixed frame of every test app, seconds.
@@ -48,4 +49,15 @@ pub fn collect_failures(app: &mut App) {
 /// The failures collected so far (see [`collect_failures`]).
 pub fn failures(app: &App) -> &[StormFailed] {
     &app.world().resource::<Failures>().0
+}
+
+/// Where the storm's resting petals lie, in slot order.
+#[allow(dead_code)] // the close-up tests' (resting, garden), not every binary's
+pub fn resting_positions(storm: &PetalStorm) -> Vec<Vec3> {
+    storm
+        .phases()
+        .zip(storm.positions())
+        .filter(|(phase, _)| *phase == Phase::Resting)
+        .map(|(_, p)| p)
+        .collect()
 }
