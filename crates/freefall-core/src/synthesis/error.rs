@@ -104,6 +104,9 @@ pub enum SynthesisError {
         /// The limit.
         max: usize,
     },
+    /// A value a parameter does not accept (e.g. a motion level outside 1..=6).
+    #[error(transparent)]
+    InvalidParameter(#[from] crate::InvalidParameter),
     /// A physical parameter handed to the synthesizer is not positive and finite.
     #[error("{name} must be positive and finite, got {value:?}")]
     BadParameter {

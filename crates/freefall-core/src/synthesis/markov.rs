@@ -264,8 +264,21 @@ impl MarkovChain {
     /// The chain limited to levels `1..=max_level` (§1.4.1, eq 4.1): entries above the limit
     /// are dropped and each row renormalised; a row left with no mass becomes absorbing. The
     /// initial distribution is renormalised too; if it has no mass left this is an error.
+    ///
+    /// # Errors
+    /// [`SynthesisError::InvalidParameter`] for a level outside 1..=6 (it was clamped into
+    /// the range without a word), [`SynthesisError::NoInitialState`] when no level up to
+    /// `max_level` can start a fall.
     pub fn restricted(&self, max_level: u8) -> Result<MarkovChain, SynthesisError> {
-        let k = usize::from(max_level.clamp(1, 6));
+        if !(1..=6).contains(&max_level) {
+            return Err(crate::InvalidParameter::new(
+                "max_level",
+                max_level,
+                "a motion level in 1..=6 (thesis eq 4.1)",
+            )
+            .into());
+        }
+        let k = usize::from(max_level);
         let mut initial = [0.0; 6];
         initial[..k].copy_from_slice(&self.initial[..k]);
         let total: f64 = initial.iter().sum();
@@ -653,6 +666,18 @@ mod tests {
             MarkovChain::from_observations(&down),
             Err(MarkovError::BadObservation { .. })
         ));
+    }
+
+    #[test]
+    fn a_level_outside_one_to_six_is_refused_not_clamped() {
+        let c = MarkovChain::thesis_default();
+        for bad in [0u8, 7, 255] {
+            assert!(
+                matches!(c.restricted(bad), Err(SynthesisError::InvalidParameter(ref p)) if p.name == "max_level"),
+                "{bad}"
+            );
+        }
+        assert!(c.restricted(6).is_ok() && c.restricted(1).is_ok());
     }
 
     #[test]
